@@ -1,0 +1,80 @@
+"""The ``intent`` console script: a thin layer over the Python harness.
+
+Each subcommand lives in its own module under :mod:`intent.commands` and exposes
+
+* ``HELP`` — one line for ``intent --help``;
+* ``add_arguments(parser)`` — its own options (``--logic`` and ``--json`` are added here
+  for every command);
+* ``run(args) -> int`` — the exit code.
+
+Command modules import nothing heavy at module level (no problog, torch, mujoco, cv2), so
+building the parser stays fast; ``run`` imports what it needs.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from intent.errors import IntentError
+
+# name -> module; the order is the order of ``intent --help``.
+COMMANDS = {
+    "lint": "intent.commands.lint",
+    "export": "intent.commands.export",
+    "rank": "intent.commands.rank",
+    "session": "intent.commands.session",
+    "experiment": "intent.commands.experiment",
+    "bench": "intent.commands.bench",
+    "train-perception": "intent.commands.train_perception",
+    "perception-eval": "intent.commands.perception_eval",
+    "robot-eval": "intent.commands.robot_eval",
+    "demo": "intent.commands.demo",
+}
+
+
+def _add_common(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--logic", metavar="DIR", default=None,
+                        help="rule base directory (default: the stock logic/)")
+    parser.add_argument("--json", action="store_true",
+                        help="machine-readable output on stdout, nothing else there")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="intent",
+        description="Affordance-based intention reasoning for an assistive robot arm.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name, module_name in COMMANDS.items():
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name != module_name:
+                raise
+            continue  # command not built yet
+        p = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        _add_common(p)
+        module.add_arguments(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        code = args._run(args)
+    except IntentError as exc:
+        print(f"intent: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("intent: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+    return int(code or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
