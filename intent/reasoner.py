@@ -1,0 +1,241 @@
+"""The Python harness researchers script against (SPEC §8): rank, feedback, export.
+
+::
+
+    from intent import Reasoner
+    r = Reasoner(profile="me.json")                 # stock rule base, one user's habits
+    scene = {"objects": [{"name": "knife", "confidence": 0.97}]}
+    best = r.rank(scene)[0]                         # SPEC §8 candidate dict
+    r.feedback(scene, best)                         # the user said yes: learn and save
+    r.export(scene)                                 # the ProbLog program, habits included
+
+One :class:`~intent.engine.Engine` per Reasoner prepares the rule database once.  Each scene
+*structure* (its objects in attention order and the parts detected on them) is compiled
+once and kept here together with its fusion-rule instances and its class priors, so a habit
+update or a new detection confidence re-ranks by re-weighting only (SPEC §11), never by
+re-grounding.
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+from intent.errors import IntentError, SceneError
+from intent.reasoning import fused as fused_reasoning
+
+MODES = ("fused", "task", "action")
+
+
+@dataclass
+class _Prepared:
+    """What the Reasoner keeps per scene structure."""
+
+    compiled: object          # the engine's compiled scene
+    instances: list           # fusion-rule instances of the focus group
+    priors: object            # marginals without habits (the class priors), for feedback
+
+
+class Reasoner:
+    """Rank candidates for a scene, learn from the user's yes, export the program.
+
+    ``logic``: a rule base directory (None: the stock one) or a loaded ``RuleBase``.  ``profile``: a path (opened,
+    created if missing) or an :class:`intent.profile.Profile`, or None for no persistence
+    (habits are then learned in memory only).  ``seed`` seeds the RNG that breaks exact ties
+    uniformly at random (SPEC §6.2).  ``policy`` is the :class:`EvidencePolicy` turning
+    probabilities into intervals; ``unsure_mu`` the μ threshold below which the best
+    candidate is "unsure"; ``mp_form`` the modus-ponens form (one of
+    ``intent.ds.MODUS_PONENS_FORMS``, default the material implication without
+    renormalisation).  ``learner`` replaces the profile's
+    learner (or the default Eq. 2 learner when there is no profile).
+    """
+
+    def __init__(self, logic=None, profile=None, *, seed: int = 0,
+                 policy: fused_reasoning.EvidencePolicy | None = None,
+                 unsure_mu: float = fused_reasoning.UNSURE_MU,
+                 mp_form: str = "material", learner=None):
+        from intent.engine import Engine
+        from intent.rulebase import RuleBase
+
+        self.rulebase = logic if isinstance(logic, RuleBase) else RuleBase.load(logic)
+        self.engine = Engine(self.rulebase)
+        self.policy = policy or fused_reasoning.EvidencePolicy()
+        self.unsure_mu = float(unsure_mu)
+        self.mp_form = mp_form
+        self.rng = random.Random(seed)
+        self.profile = self._open_profile(profile)
+        if learner is not None:
+            self.learner = learner
+        elif self.profile is not None:
+            self.learner = self.profile.learner
+        else:
+            self.learner = _default_learner()
+        self._prepared: dict[tuple, _Prepared] = {}
+
+    # -- scenes ---------------------------------------------------------------------------
+
+    @staticmethod
+    def _open_profile(profile):
+        if profile is None:
+            return None
+        if isinstance(profile, (str, Path)):
+            from intent.profile import Profile
+            return Profile.open(profile)
+        return profile
+
+    def load_scene(self, path) -> object:
+        """A scene from a JSON file, validated against this Reasoner's rule base."""
+        from intent.scene import Scene
+        return Scene.from_json_file(path, self.rulebase)
+
+    def scene(self, scene) -> object:
+        """``scene`` as a :class:`intent.scene.Scene` (dicts are validated; SceneError)."""
+        from intent.scene import Scene
+        if isinstance(scene, Scene):
+            return scene
+        if isinstance(scene, Mapping):
+            return Scene.from_dict(scene, self.rulebase)
+        raise SceneError(f"scene: expected a dict in the SPEC §8 JSON form or a Scene, "
+                         f"got {type(scene).__name__}")
+
+    @staticmethod
+    def structure(scene) -> tuple:
+        """The cache key: objects in attention order with the names of their parts."""
+        return tuple((o.name, tuple(sorted(o.parts))) for o in scene.objects)
+
+    def _prepare(self, scene) -> _Prepared:
+        key = self.structure(scene)
+        prepared = self._prepared.get(key)
+        if prepared is None:
+            compiled = self.engine.compile(scene)
+            prepared = _Prepared(compiled, list(self.engine.fusion_instances(scene)),
+                                 compiled.evaluate(None))
+            self._prepared[key] = prepared
+        return prepared
+
+    # -- habits ---------------------------------------------------------------------------
+
+    def groups(self, scene) -> list[tuple]:
+        """The focus group and every single object of the scene (engine's task groups)."""
+        groups = [tuple(scene.group)]
+        groups += [(o.name,) for o in scene.objects if (o.name,) != groups[0]]
+        return groups
+
+    def habits(self, scene) -> dict[tuple, float]:
+        """``{(group, task): p}`` of what this user has learned for the scene's groups."""
+        if self.learner is None:
+            return {}
+        out = {}
+        for group in self.groups(scene):
+            for task, p in self.learner.probabilities(group).items():
+                out[(group, task)] = float(p)
+        return out
+
+    def feedback_count(self, group: tuple) -> int:
+        """How many feedbacks the learner has for ``group`` (0 if it cannot say)."""
+        count = getattr(self.learner, "feedback_count", None)
+        if callable(count):
+            return int(count(group))
+        return 0
+
+    # -- ranking --------------------------------------------------------------------------
+
+    def rank(self, scene, mode: str = "fused") -> list[dict]:
+        """SPEC §8 candidate dicts, best first."""
+        if mode == "fused":
+            return fused_reasoning.candidate_dicts(self.rank_fused(scene))
+        scene = self.scene(scene)
+        prepared = self._prepare(scene)
+        marginals = prepared.compiled.evaluate(self.habits(scene))
+        if mode == "task":
+            from intent.reasoning import task as task_reasoning
+            return task_reasoning.rank(scene, marginals, rng=self.rng)
+        if mode == "action":
+            from intent.reasoning import action as action_reasoning
+            return action_reasoning.rank(scene, marginals, rng=self.rng)
+        raise IntentError(f"mode {mode!r}: expected one of {', '.join(MODES)}")
+
+    def rank_fused(self, scene) -> list[fused_reasoning.FusedCandidate]:
+        """The fused candidates with their evidence (what ``--explain`` prints), best first."""
+        scene = self.scene(scene)
+        prepared = self._prepare(scene)
+        habits = self.habits(scene)
+        marginals = prepared.compiled.evaluate(habits)
+        group = tuple(scene.group)
+        return fused_reasoning.rank_fused(
+            prepared.instances, scene, marginals, rng=self.rng, policy=self.policy,
+            feedback_counts={group: self.feedback_count(group)}, learned=habits.keys(),
+            mp_form=self.mp_form)
+
+    def unsure(self, candidates) -> bool:
+        """True when the best candidate's (signed) μ is below the threshold."""
+        return fused_reasoning.is_unsure(candidates, self.unsure_mu)
+
+    # -- learning -------------------------------------------------------------------------
+
+    def priors(self, scene) -> dict[str, float]:
+        """The class priors ``{task: p}`` of the focus group (no habits): the learner's
+        starting point when it starts from the prior, and the set of the group's tasks."""
+        scene = self.scene(scene)
+        group = tuple(scene.group)
+        tasks = self._prepare(scene).priors.tasks
+        return {task: p for (g, task), p in tasks.items() if g == group and p > 0.0}
+
+    def feedback(self, scene, accepted) -> dict:
+        """The user said yes to ``accepted`` (a candidate dict or a task name).
+
+        One time-step of the habit learner for the focus group (accepted task 1, every other
+        task of the group 0), then the profile is saved.  Returns a report:
+        ``{"group", "task", "before", "after", "saved"}`` (probabilities of the group's tasks
+        before and after; ``saved`` is the profile path or None).
+        """
+        scene = self.scene(scene)
+        group = tuple(scene.group)
+        task = accepted["task"] if isinstance(accepted, Mapping) else accepted
+        if isinstance(accepted, Mapping) and tuple(accepted.get("objects", group)) != group:
+            raise IntentError(f"feedback: the candidate is for {'+'.join(accepted['objects'])}, "
+                              f"the scene's focus group is {'+'.join(group)}")
+        priors = self.priors(scene)
+        if task not in priors:
+            raise IntentError(f"feedback: task {task!r} is not a task of "
+                              f"{'+'.join(group)} (its tasks: {', '.join(priors)})")
+        if self.learner is None:
+            raise IntentError("feedback: no habit learner available")
+        before = dict(self.learner.probabilities(group))
+        self.learner.update(group, priors, task)
+        after = dict(self.learner.probabilities(group))
+        saved = None
+        if self.profile is not None:
+            self._record(group, task)
+            self.profile.save()
+            saved = str(getattr(self.profile, "path", "")) or None
+        return {"group": list(group), "task": task, "before": before, "after": after,
+                "saved": saved}
+
+    def _record(self, group: tuple, task: str) -> None:
+        history = getattr(self.profile, "history", None)
+        record = getattr(self.profile, "record", None)
+        if callable(record):
+            record(group, task)
+        elif isinstance(history, list):
+            history.append({"objects": "+".join(group), "task": task})
+
+    # -- export ---------------------------------------------------------------------------
+
+    def export(self, scene) -> str:
+        """The complete ProbLog program for ``scene`` with this user's learned habits."""
+        scene = self.scene(scene)
+        return self.engine.export(scene, habits=self.habits(scene))
+
+
+def _default_learner():
+    """The paper's Eq. 2 learner with its defaults, or None if habits are not installed."""
+    try:
+        from intent.habits import Eq2Learner
+    except ImportError:
+        return None
+    return Eq2Learner()
+
+
+__all__ = ["Reasoner", "MODES"]
