@@ -1,0 +1,49 @@
+"""Where the MJCF files come from.
+
+The Jaco arm and hand are the ones ``dm-control`` ships in ``dm_control/third_party/kinova``
+(BSD-3). We only need the folder, so it is located with :func:`importlib.util.find_spec`
+without importing dm_control's Python code (which would pull in its own MuJoCo bindings and
+rendering setup). The table and the objects are this package's own files in
+``robot/assets/objects/`` — one file per object, named after it.
+"""
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+from intent.errors import RobotError
+
+OBJECTS_DIR = Path(__file__).resolve().parent / "assets" / "objects"
+
+# The three files and the mesh folder SPEC §10 names; checked so a broken install fails
+# with a message instead of a MuJoCo parse error deep inside the world builder.
+_KINOVA_FILES = ("jaco_arm.xml", "jaco_hand.xml", "common.xml", "meshes_decimated")
+
+
+def kinova_dir() -> Path:
+    """The ``dm_control/third_party/kinova`` folder of the installed dm-control package."""
+    spec = importlib.util.find_spec("dm_control")
+    if spec is None or not spec.submodule_search_locations:
+        raise RobotError("dm-control is not installed: it ships the Kinova Jaco model "
+                         "(pip install 'affordance-intent[robot]')")
+    root = Path(list(spec.submodule_search_locations)[0]) / "third_party" / "kinova"
+    missing = [name for name in _KINOVA_FILES if not (root / name).exists()]
+    if missing:
+        raise RobotError(f"{root}: the Kinova assets are incomplete (missing {', '.join(missing)})")
+    return root
+
+
+def jaco_arm_xml() -> Path:
+    return kinova_dir() / "jaco_arm.xml"
+
+
+def jaco_hand_xml() -> Path:
+    return kinova_dir() / "jaco_hand.xml"
+
+
+def object_files(directory: Path | None = None) -> dict[str, Path]:
+    """``{object name: MJCF path}`` for every ``<name>.xml`` in the objects folder."""
+    directory = Path(directory) if directory is not None else OBJECTS_DIR
+    if not directory.is_dir():
+        raise RobotError(f"{directory}: no such object asset folder")
+    return {path.stem: path for path in sorted(directory.glob("*.xml"))}

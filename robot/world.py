@@ -1,0 +1,421 @@
+"""Build the MuJoCo world: the table, the Kinova Jaco 2 with its 3-finger hand, the objects.
+
+Composition with :class:`mujoco.MjSpec` (SPEC §10):
+
+* the arm (``jaco_arm.xml`` from dm-control) is attached to a base frame bolted to the
+  table's near edge, at table height, with the prefix ``arm_``;
+* the hand (``jaco_hand.xml``) is attached to the arm's ``wristsite`` with
+  ``site.attach_body`` and the prefix ``hand_``;
+* every robot body gets gravity compensation, every robot joint a position actuator with a
+  force limit (the controller in :mod:`robot.control` commands those set-points);
+* each object comes from its own MJCF file in ``robot/assets/objects/`` (the name of the
+  file is the name of the object) and is attached under a frame at a seeded random
+  placement. Geoms are named ``<object>/<part>[k]``; the file's ``parts`` text says which
+  names are functional parts, other geoms of the object (legs, a base plate) are structure.
+
+Nothing here knows any object by name: which objects exist, their parts and where they
+stand (``table``, ``floor`` or ``fixed``) all come from the files.
+"""
+from __future__ import annotations
+
+import math
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from intent.errors import RobotError
+from robot import assets
+
+TIMESTEP = 0.002          # s; 2 ms with implicitfast is stiff enough for finger contacts
+TABLE_TOP_Z = 0.72        # m; must match table.xml
+BASE_POS = (0.0, 0.0, TABLE_TOP_Z)   # the arm's base frame, on the table's near edge
+
+# Where objects with placement "table" may stand: the part of the table top the Jaco reaches
+# comfortably from its base (radius 0.25–0.6 m in front of it). Floor objects stand beside the
+# table on the side away from the user (who sits at −y).
+TABLE_REGION = ((0.25, 0.58), (-0.32, 0.32))    # x range, y range (m)
+FLOOR_REGION = ((0.22, 0.34), (0.64, 0.70))
+CLEARANCE = 0.03          # m kept free between footprints, room for the fingers
+
+# Names of the robot's elements after composition (the arm's file names, prefixed).
+ARM_PREFIX = "jaco_"
+ARM_JOINTS = tuple(f"{ARM_PREFIX}joint_{i}" for i in range(1, 7))
+FINGER_JOINTS = tuple(f"{ARM_PREFIX}hand_finger_{i}" for i in range(1, 4))
+FINGER_BODIES = tuple((f"{ARM_PREFIX}hand_b_finger_{i}", f"{ARM_PREFIX}hand_b_finger_tip_{i}")
+                      for i in range(1, 4))
+GRIP_SITE = f"{ARM_PREFIX}hand_gripsite"
+PINCH_SITE = f"{ARM_PREFIX}hand_pinchsite"
+HAND_BODY = f"{ARM_PREFIX}hand_hand"
+FINGER_OPEN, FINGER_CLOSED = 0.15, 1.35     # the hand file's finger joint range (rad)
+
+# Joint set-point gains and force limits. The Jaco 2's large joints give ~30 N·m, the small
+# ones ~7 N·m (Kinova spec sheet, rounded down); fingers a few N at the tip.
+ARM_KP = (300.0, 300.0, 300.0, 80.0, 80.0, 80.0)
+ARM_FORCE = (30.0, 30.0, 30.0, 7.0, 7.0, 7.0)
+ARM_DAMPING = (20.0, 20.0, 20.0, 4.0, 4.0, 4.0)
+FINGER_KP = 5.0
+FINGER_FORCE = 1.2
+# Home: elbow up, hand pointing down over the table, clear of every placement region.
+HOME_QPOS = (math.pi, 3.5, 1.2, 4.2, 1.4, math.pi)
+
+# Contact model for objects, fingers and the table: elliptic cones with torsional friction
+# (condim 4) so a three-finger friction grasp holds without any weld.
+OBJECT_FRICTION = (1.0, 0.02, 0.0001)
+FINGER_FRICTION = (1.5, 0.02, 0.0001)
+
+_GEOM_NAME = re.compile(r"^(?P<object>[^/]+)/(?P<name>[A-Za-z_]+?)(?P<k>\d*)$")
+
+
+@dataclass(frozen=True)
+class ObjectAsset:
+    """One object's MJCF file and what it declares about itself."""
+    name: str
+    path: Path
+    parts: tuple[str, ...]
+    placement: str           # "table", "floor" or "fixed"
+
+    @classmethod
+    def load(cls, name: str, path: Path) -> "ObjectAsset":
+        spec = mujoco.MjSpec.from_file(str(path))
+        texts = {t.name: t.data for t in spec.texts}
+        if spec.body(name) is None:
+            raise RobotError(f"{path}: no body named '{name}' (the file's name is the object's)")
+        parts = tuple(texts.get("parts", "").split())
+        placement = texts.get("placement", "table")
+        if placement not in ("table", "floor", "fixed"):
+            raise RobotError(f"{path}: placement '{placement}' is not table, floor or fixed")
+        for geom in spec.geoms:
+            match = _GEOM_NAME.match(geom.name or "")
+            if not match or match["object"] != name:
+                raise RobotError(f"{path}: geom '{geom.name}' is not named '{name}/<part>[k]'")
+        return cls(name, path, parts, placement)
+
+
+def available_objects() -> dict[str, ObjectAsset]:
+    """Every object that has an MJCF file, by name."""
+    return {name: ObjectAsset.load(name, path) for name, path in assets.object_files().items()}
+
+
+@dataclass
+class World:
+    """A compiled world and the maps from MuJoCo ids back to objects and parts."""
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    objects: tuple[str, ...]
+    parts: dict[str, tuple[str, ...]]
+    seed: int
+    arm: bool
+    _labels: dict[int, tuple[str, str | None]] = field(repr=False)
+    _initial_qpos: np.ndarray = field(repr=False)
+
+    # --- labels -------------------------------------------------------------------------
+    def geom_label(self, geom_id: int) -> tuple[str, str | None] | None:
+        """``(object, part)`` for an object's geom (part None for structure), else None."""
+        return self._labels.get(int(geom_id))
+
+    def part_geoms(self, obj: str, part: str | None = None) -> tuple[int, ...]:
+        """Geom ids of ``obj`` (all of them, or those of one functional part)."""
+        if obj not in self.parts:
+            raise RobotError(f"object '{obj}' is not in this world (have {', '.join(self.objects)})")
+        if part is not None and part not in self.parts[obj]:
+            raise RobotError(f"object '{obj}' has no part '{part}' "
+                             f"(has {', '.join(self.parts[obj]) or 'none'})")
+        return tuple(g for g, (o, p) in self._labels.items()
+                     if o == obj and (part is None or p == part))
+
+    def object_body(self, obj: str) -> int:
+        """Body id of the object's root body."""
+        body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, obj)
+        if body < 0:
+            raise RobotError(f"object '{obj}' is not in this world (have {', '.join(self.objects)})")
+        return body
+
+    @property
+    def camera_names(self) -> tuple[str, ...]:
+        return tuple(self.model.camera(i).name for i in range(self.model.ncam))
+
+    @property
+    def table_top_z(self) -> float:
+        return TABLE_TOP_Z
+
+    def reset(self) -> None:
+        """Back to the built state: home pose, objects at their sampled placements."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[:] = self._initial_qpos
+        if self.model.nkey:
+            self.data.ctrl[:] = self.model.key_ctrl[0]
+        mujoco.mj_forward(self.model, self.data)
+
+
+def build_world(objects=(), seed: int = 0, arm: bool = True, shadows: bool = False,
+                placements: dict[str, tuple[float, float, float]] | None = None) -> World:
+    """The table, optionally the Jaco, and ``objects`` at seeded random placements.
+
+    ``placements`` pins chosen objects to ``(x, y, yaw)`` instead of sampling them (for
+    tests and for the evaluation's reachability sweeps). ``table`` may be listed like any
+    object: the work table is always built, but its geoms carry the ``table`` label only
+    when it is one of ``objects``.
+    """
+    objects = tuple(objects)
+    catalogue = available_objects()
+    unknown = [o for o in objects if o not in catalogue]
+    if unknown:
+        raise RobotError(f"no MJCF asset for object(s) {', '.join(unknown)} "
+                         f"(have {', '.join(sorted(catalogue))})")
+    if len(set(objects)) != len(objects):
+        raise RobotError(f"objects listed twice: {', '.join(objects)}")
+    fixed = [a for a in catalogue.values() if a.placement == "fixed"]
+    if len(fixed) != 1:
+        raise RobotError(f"{assets.OBJECTS_DIR}: expected exactly one fixed asset (the work "
+                         f"table), found {len(fixed)}")
+    table = fixed[0]
+    rng = np.random.default_rng(seed)
+
+    movable = [catalogue[o] for o in objects if catalogue[o].placement != "fixed"]
+    poses = _sample_placements(movable, rng, placements or {})
+    bodies = [(table, (0.0, 0.0, 0.0), 0.0)]
+    bodies += [(a, poses[a.name][:3], poses[a.name][3]) for a in movable]
+    spec = mujoco.MjSpec.from_string(_objects_xml(bodies))
+    spec.modelname = "jaco_table_world"
+    _set_physics(spec)
+    _add_scenery(spec, shadows)
+    if arm:
+        _attach_jaco(spec)
+    _add_cameras(spec)
+
+    model = spec.compile()
+    # The home keyframe needs the full qpos vector, known only once compiled: the arm at
+    # HOME_QPOS, the objects where they were placed. Add it and compile again (cheap).
+    qpos0 = model.qpos0.copy()
+    ctrl0 = np.zeros(model.nu)
+    if arm:
+        for adr, q in zip(_arm_qpos_addresses(model), HOME_QPOS):
+            qpos0[adr] = q
+        ctrl0 = _home_ctrl(model)
+        spec.add_key(name="home", qpos=qpos0.tolist(), ctrl=ctrl0.tolist())
+        model = spec.compile()
+    _tune_contacts(model, [table.name] + [a.name for a in movable])
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos0
+    data.ctrl[:] = ctrl0
+    mujoco.mj_forward(model, data)
+
+    labels = _labels(model, {a.name: a for a in [table] + movable}, set(objects))
+    parts = {o: catalogue[o].parts for o in objects}
+    world = World(model, data, objects, parts, seed, arm, labels, qpos0)
+    return world
+
+
+# --- composition ---------------------------------------------------------------------------
+
+def _set_physics(spec: mujoco.MjSpec) -> None:
+    spec.option.timestep = TIMESTEP
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 10.0        # stiffer friction: fewer slips in a finger grasp
+    spec.visual.global_.offwidth = 1280
+    spec.visual.global_.offheight = 960
+    spec.visual.quality.shadowsize = 2048
+
+
+def _add_scenery(spec: mujoco.MjSpec, shadows: bool) -> None:
+    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE,
+                            size=[3, 3, 0.05], rgba=[0.55, 0.6, 0.65, 1])
+    for pos, direction in (((0.3, -0.6, 2.2), (0.0, 0.3, -1.0)),
+                           ((0.8, 0.8, 2.0), (-0.3, -0.3, -1.0))):
+        spec.worldbody.add_light(pos=list(pos), dir=list(direction), castshadow=shadows,
+                                 diffuse=[0.6, 0.6, 0.6], specular=[0.1, 0.1, 0.1])
+
+
+def _add_cameras(spec: mujoco.MjSpec) -> None:
+    """``user_view``: eyes of a seated wheelchair user beside the arm's base, looking at the
+    table; ``overhead``: straight down on the table; ``front``: across the table at the arm."""
+    cams = {
+        "user_view": ((-0.30, -0.45, 1.22), (0.42, 0.0, TABLE_TOP_Z)),
+        "overhead": ((0.40, 0.0, 1.75), (0.40, 0.0, TABLE_TOP_Z)),
+        "front": ((1.35, 0.0, 1.25), (0.35, 0.0, TABLE_TOP_Z)),
+        "side": ((0.40, -1.30, 1.20), (0.40, -0.2, 0.6)),
+    }
+    for name, (eye, target) in cams.items():
+        spec.worldbody.add_camera(name=name, pos=list(eye), quat=_look_at(eye, target), fovy=55)
+
+
+def _look_at(eye, target) -> list[float]:
+    """Quaternion of a camera at ``eye`` looking at ``target`` with world z up.
+
+    A MuJoCo camera looks along its −z axis with +y up, so its rotation matrix has columns
+    (x, y, z) = (right, up, −forward).
+    """
+    forward = np.asarray(target, float) - np.asarray(eye, float)
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    if np.linalg.norm(right) < 1e-6:          # looking straight down: pick x as right
+        right = np.array([0.0, -1.0, 0.0]) if forward[2] < 0 else np.array([0.0, 1.0, 0.0])
+        right = np.cross(right, forward)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    mat = np.column_stack([right, up, -forward])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, mat.flatten())
+    return quat.tolist()
+
+
+def _objects_xml(bodies) -> str:
+    """One MJCF document holding every object's body at its pose.
+
+    The objects' bodies are merged as XML rather than with ``attach_body``: attaching keeps
+    names only with an empty prefix, which MuJoCo warns about on stdout (and ``--json``
+    output must stay clean); the object files hold nothing but a body tree, so a merge is
+    exact.
+    """
+    root = ET.Element("mujoco", model="jaco_table_world")
+    world = ET.SubElement(root, "worldbody")
+    for asset, pos, yaw in bodies:
+        body = ET.parse(asset.path).getroot().find(f"worldbody/body[@name='{asset.name}']")
+        # The sampled yaw turns the file's own orientation (a chair faces the table).
+        designed = np.array([float(v) for v in body.get("quat", "1 0 0 0").split()])
+        turned = np.zeros(4)
+        mujoco.mju_mulQuat(turned, np.array([math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)]),
+                           designed)
+        body.set("pos", " ".join(f"{v:.6f}" for v in pos))
+        body.set("quat", " ".join(f"{v:.8f}" for v in turned))
+        world.append(body)
+    return ET.tostring(root, encoding="unicode")
+
+
+def _attach_jaco(spec: mujoco.MjSpec) -> None:
+    arm = mujoco.MjSpec.from_file(str(assets.jaco_arm_xml()))
+    hand = mujoco.MjSpec.from_file(str(assets.jaco_hand_xml()))
+    wrist = arm.site("wristsite")
+    wrist.attach_body(hand.body("hand"), "hand_", "")   # nested: names become jaco_hand_*
+    base = spec.worldbody.add_frame(pos=list(BASE_POS))
+    base.attach_body(arm.body("b_base"), ARM_PREFIX, "")
+    # The arm's own contact excludes (base/shoulder, hand/fingers) come along with the
+    # attachment under the prefixes.
+    robot_bodies = [b for b in spec.bodies if b.name.startswith(ARM_PREFIX)]
+    for body in robot_bodies:
+        body.gravcomp = 1.0
+    for i, name in enumerate(ARM_JOINTS):
+        joint = spec.joint(name)
+        act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=ARM_KP[i], kv=ARM_DAMPING[i])
+        act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        act.forcerange = [-ARM_FORCE[i], ARM_FORCE[i]]
+        if joint.limited == mujoco.mjtLimited.mjLIMITED_TRUE:
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            act.ctrlrange = list(joint.range)
+        else:
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
+    for name in FINGER_JOINTS:
+        act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_position(kp=FINGER_KP, kv=0.1)
+        act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        act.forcerange = [-FINGER_FORCE, FINGER_FORCE]
+        act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        act.ctrlrange = [FINGER_OPEN, FINGER_CLOSED]
+    for geom in spec.geoms:
+        if geom.name.startswith(ARM_PREFIX + "hand_finger"):
+            geom.condim = 4
+            geom.friction = list(FINGER_FRICTION)
+
+
+def _home_ctrl(model: mujoco.MjModel) -> np.ndarray:
+    ctrl = np.zeros(model.nu)
+    for name, q in zip(ARM_JOINTS, HOME_QPOS):
+        ctrl[model.actuator(name).id] = q
+    for name in FINGER_JOINTS:
+        ctrl[model.actuator(name).id] = FINGER_OPEN
+    return ctrl
+
+
+def _arm_qpos_addresses(model: mujoco.MjModel) -> list[int]:
+    return [int(model.jnt_qposadr[model.joint(name).id]) for name in ARM_JOINTS]
+
+
+def _tune_contacts(model: mujoco.MjModel, object_names: list[str]) -> None:
+    """Friction-grasp contact model on object geoms (see OBJECT_FRICTION)."""
+    for gid in range(model.ngeom):
+        name = model.geom(gid).name
+        if "/" in name and name.split("/", 1)[0] in object_names:
+            model.geom_condim[gid] = 4
+            model.geom_friction[gid] = OBJECT_FRICTION
+
+
+# --- placements ----------------------------------------------------------------------------
+
+def _footprint(asset: ObjectAsset) -> tuple[float, float]:
+    """(radius of the object's footprint about its origin, height of its lowest point)."""
+    model = mujoco.MjSpec.from_file(str(asset.path)).compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    radius, bottom = 0.0, math.inf
+    for gid in range(model.ngeom):
+        centre = data.geom_xpos[gid]
+        half = _half_extent(model, gid, data.geom_xmat[gid].reshape(3, 3))
+        radius = max(radius, math.hypot(centre[0], centre[1]) + math.hypot(half[0], half[1]))
+        bottom = min(bottom, centre[2] - half[2])
+    return radius, bottom
+
+
+def _half_extent(model, gid, rot) -> np.ndarray:
+    """Axis-aligned half extent of a box/cylinder/sphere geom in the world frame."""
+    size = model.geom_size[gid]
+    kind = mujoco.mjtGeom(int(model.geom_type[gid]))
+    if kind == mujoco.mjtGeom.mjGEOM_BOX:
+        local = size
+    elif kind in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE):
+        extra = size[0] if kind == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0
+        local = np.array([size[0], size[0], size[1] + extra])
+    elif kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+        local = np.array([size[0]] * 3)
+    else:
+        return np.full(3, model.geom_rbound[gid])
+    return np.abs(rot) @ local
+
+
+def _sample_placements(movable, rng, pinned) -> dict[str, tuple[float, float, float, float]]:
+    """Seeded rejection sampling of non-overlapping footprints: ``{name: (x, y, z, yaw)}``."""
+    poses: dict[str, tuple[float, float, float, float]] = {}
+    taken: list[tuple[float, float, float]] = []
+    for asset in movable:
+        radius, bottom = _footprint(asset)
+        base_z = TABLE_TOP_Z if asset.placement == "table" else 0.0
+        z = base_z - bottom + 1e-4
+        if asset.name in pinned:
+            x, y, yaw = pinned[asset.name]
+            poses[asset.name] = (x, y, z, yaw)
+            taken.append((x, y, radius))
+            continue
+        region = TABLE_REGION if asset.placement == "table" else FLOOR_REGION
+        for _ in range(2000):
+            x = rng.uniform(*region[0])
+            y = rng.uniform(*region[1])
+            if asset.placement == "table" and any(
+                    math.hypot(x - tx, y - ty) < radius + tr + CLEARANCE for tx, ty, tr in taken):
+                continue
+            break
+        else:
+            raise RobotError(f"no free place on the table for '{asset.name}' "
+                             f"next to {', '.join(poses)}")
+        # Floor objects keep their designed orientation (a chair faces the table).
+        yaw = rng.uniform(-math.pi, math.pi) if asset.placement == "table" else 0.0
+        poses[asset.name] = (x, y, z, yaw)
+        if asset.placement == "table":
+            taken.append((x, y, radius))
+    return poses
+
+
+def _labels(model, assets_by_name, requested) -> dict[int, tuple[str, str | None]]:
+    labels: dict[int, tuple[str, str | None]] = {}
+    for gid in range(model.ngeom):
+        match = _GEOM_NAME.match(model.geom(gid).name)
+        if not match or match["object"] not in assets_by_name or match["object"] not in requested:
+            continue
+        asset = assets_by_name[match["object"]]
+        part = match["name"] if match["name"] in asset.parts else None
+        labels[gid] = (asset.name, part)
+    return labels
