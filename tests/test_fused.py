@@ -169,3 +169,14 @@ def test_bad_policy_is_refused():
         EvidencePolicy(mode="fuzzy")
     with pytest.raises(IntentError, match="prior_reliability"):
         EvidencePolicy(prior_reliability=1.5)
+
+
+def test_fast_conjunction_equals_ds_composition():
+    from intent import ds
+    policy = EvidencePolicy(mode="reliability", detection_reliability=0.95)
+    c = fuse(USE, KNIFE, MARG, policy=policy, learned=[(G, "use")], feedback_counts={G: 2})
+    slow = ds.conjunction(ds.from_probability(e.value, e.reliability) for e in c.evidence)
+    assert (c.antecedent.bel, c.antecedent.pl) == pytest.approx((slow.bel, slow.pl), abs=1e-15)
+    again = ds.modus_ponens(slow, ds.Interval(0.8, 1.0))
+    assert (c.bel, c.pl) == pytest.approx((again.bel, again.pl), abs=1e-15)
+    assert c.mu == pytest.approx(ds.confidence(c.bel, c.pl), abs=1e-15)

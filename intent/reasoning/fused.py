@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import random
 from dataclasses import dataclass
-from typing import Iterable, Mapping, Sequence
+from typing import Iterable, Mapping, NamedTuple, Sequence
 
 from intent import ds
 from intent.errors import IntentError
@@ -85,35 +85,72 @@ class EvidencePolicy:
         n = max(0, int(n_feedbacks))
         return r0 + (1.0 - r0) * n / (n + self.habit_half_count)
 
-    def _interval(self, p: float, reliability: float) -> "ds.Interval":
-        if self.mode == "point":
-            return ds.from_probability(p)
-        return ds.from_probability(p, reliability=reliability)
+    # The reliability each kind of evidence gets; 1.0 in point mode ([p, p]).
+    def detection_r(self) -> float:
+        return 1.0 if self.mode == "point" else self.detection_reliability
+
+    def action_r(self) -> float:
+        return 1.0 if self.mode == "point" else self.action_reliability
+
+    def task_r(self, n_feedbacks: int = 0) -> float:
+        return 1.0 if self.mode == "point" else self.habit_reliability(n_feedbacks)
 
     def detection(self, confidence: float) -> "ds.Interval":
-        return self._interval(confidence, self.detection_reliability)
+        return ds.from_probability(confidence, self.detection_r())
 
     def action(self, p: float) -> "ds.Interval":
-        return self._interval(p, self.action_reliability)
+        return ds.from_probability(p, self.action_r())
 
     def task(self, p: float, n_feedbacks: int = 0) -> "ds.Interval":
-        return self._interval(p, self.habit_reliability(n_feedbacks))
+        return ds.from_probability(p, self.task_r(n_feedbacks))
 
 
-@dataclass(frozen=True)
-class Evidence:
-    """One antecedent of a fusion rule: what it says, the number it came from, its interval."""
+class Evidence(NamedTuple):
+    """One antecedent of a fusion rule: what it is about, the number it came from and the
+    reliability its source gets, hence its interval ``[r·p, 1 − r·(1 − p)]``.
+
+    A NamedTuple, and its label and interval computed on demand, because a warm re-rank
+    makes one per antecedent of every candidate (SPEC §11) and ``--explain`` is rare.
+    """
 
     kind: str           # "object", "part", "task" or "action"
-    label: str          # e.g. "cuttingPart(knife)", "task(use, knife)"
+    about: tuple        # (obj,), (obj, part), (group, task) or (obj, part, action)
     value: float        # the confidence or marginal it was made from
-    interval: "ds.Interval"
-    source: str = ""    # "detector", "prior", "habit (n=3)", "OA"
+    reliability: float  # 1.0: the point interval [p, p]
+    feedbacks: int = -1  # for a task: -1 a class prior, n >= 0 a habit learned from n
+
+    @property
+    def label(self) -> str:
+        """``knife``, ``cuttingPart(knife)``, ``task(use, knife)``, ``cutWith(knife, cuttingPart)``."""
+        a = self.about
+        if self.kind == "object":
+            return a[0]
+        if self.kind == "part":
+            return f"{a[1]}({a[0]})"
+        if self.kind == "task":
+            return f"task({a[1]}, {'+'.join(a[0])})"
+        return f"{a[2]}({a[0]}, {a[1]})"
+
+    @property
+    def source(self) -> str:
+        if self.kind in ("object", "part"):
+            return "detector"
+        if self.kind == "action":
+            return "OA"
+        return "prior" if self.feedbacks < 0 else f"habit (n={self.feedbacks})"
+
+    @property
+    def interval(self) -> "ds.Interval":
+        return ds.from_probability(self.value, self.reliability)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class FusedCandidate:
-    """A fusion-rule instance with its evidence, its [Bel, Pl] and its confidence."""
+    """A fusion-rule instance with its evidence, its [Bel, Pl] and its confidence.
+
+    (Not frozen: a frozen dataclass's ``__init__`` costs several µs, paid per candidate on
+    every warm re-rank; treat it as read-only.)
+    """
 
     instance: object     # intent.engine.FusionInstance
     evidence: tuple[Evidence, ...]
@@ -144,9 +181,10 @@ class FusedCandidate:
         lines = [f"{inst.rule} [{_f(rb)}, {_f(rp)}]: {describe_steps(inst.steps)}"
                  f"   (task {inst.task} on {'+'.join(inst.objects)})"]
         for ev in self.evidence:
+            iv = ev.interval
             src = f"  {ev.source}" if ev.source else ""
             lines.append(f"    {ev.kind:<6} {ev.label:<34} p={_f(ev.value)} -> "
-                         f"[{_f(ev.interval.bel)}, {_f(ev.interval.pl)}]{src}")
+                         f"[{_f(iv.bel)}, {_f(iv.pl)}]{src}")
         lines.append(f"    ⊗ evidence = [{_f(self.antecedent.bel)}, {_f(self.antecedent.pl)}]"
                      f"   ⊙ rule -> [Bel, Pl] = [{_f(self.bel)}, {_f(self.pl)}]"
                      f"   μ = {_f(self.mu)}")
@@ -192,10 +230,61 @@ def describe_steps(steps: Iterable) -> str:
     return ", ".join(describe_step(s) for s in steps)
 
 
+def _conjoin(evidence: Sequence[Evidence]) -> tuple[float, float]:
+    """⊗ of the evidence intervals, ``[∏ r_i p_i, ∏ (1 − r_i (1 − p_i))]``, on floats.
+
+    The same numbers as ``ds.conjunction(ds.from_probability(p, r) ...)`` (a test checks it);
+    computed without building one validated Interval per antecedent because this is the hot
+    path of every warm re-rank (SPEC §11).  The values were range-checked where they came
+    from (scene validation, ProbLog marginals) and the result is validated once, below.
+    """
+    bel = pl = 1.0
+    for ev in evidence:
+        r, p = ev.reliability, ev.value
+        bel *= r * p
+        pl *= 1.0 - r * (1.0 - p)
+    return bel, pl
+
+
+def _evidence(instance, objects: Mapping, marginals, policy: EvidencePolicy,
+              feedback_counts: Mapping[tuple, int], learned: frozenset) -> list | None:
+    detection_r = policy.detection_r()
+    evidence: list[Evidence] = []
+    for name in instance.objects:
+        obj = objects.get(name)
+        if obj is None:
+            return None
+        evidence.append(Evidence("object", (name,), obj.confidence, detection_r))
+    for name, part in instance.parts:
+        obj = objects.get(name)
+        if obj is None or part not in obj.parts:
+            return None  # the rule needs a part that was not detected: not applicable
+        evidence.append(Evidence("part", (name, part), obj.parts[part], detection_r))
+    key = (tuple(instance.objects), instance.task)
+    p_task = marginals.tasks.get(key, 0.0)
+    if key in learned:
+        n = feedback_counts.get(key[0], 0)
+        evidence.append(Evidence("task", key, p_task, policy.task_r(n), n))
+    else:
+        evidence.append(Evidence("task", key, p_task, policy.task_r(0)))
+    action_r = policy.action_r()
+    actions = marginals.actions
+    for about in instance.actions:
+        evidence.append(Evidence("action", about, actions.get(about, 0.0), action_r))
+    return evidence
+
+
+def _rule_interval(interval: tuple) -> "ds.Interval":
+    return _RULES.get(interval) or _RULES.setdefault(interval, ds.Interval(*interval))
+
+
+_RULES: dict[tuple, "ds.Interval"] = {}
+
+
 def fuse(instance, scene, marginals, *, policy: EvidencePolicy = EvidencePolicy(),
          feedback_counts: Mapping[tuple, int] | None = None,
          learned: Iterable[tuple] = (),
-         mp_form: str = "material") -> FusedCandidate | None:
+         mp_form: str = "material", _objects: Mapping | None = None) -> FusedCandidate | None:
     """One candidate from one fusion-rule instance, or None if the scene lacks a part it needs.
 
     ``marginals`` has ``.tasks {(group, task): p}`` and ``.actions {(obj, part, action): p}``;
@@ -203,44 +292,16 @@ def fuse(instance, scene, marginals, *, policy: EvidencePolicy = EvidencePolicy(
     (group, task) pairs whose probability is a learned habit (not a class prior);
     ``feedback_counts`` gives the number of feedbacks per group, for the habit reliability.
     """
-    objects = {o.name: o for o in scene.objects}
-    evidence: list[Evidence] = []
-    for name in instance.objects:
-        obj = objects.get(name)
-        if obj is None:
-            return None
-        evidence.append(Evidence("object", f"{name}", obj.confidence,
-                                 policy.detection(obj.confidence), "detector"))
-    for name, part in instance.parts:
-        obj = objects.get(name)
-        if obj is None or part not in obj.parts:
-            return None  # the rule needs a part that was not detected: not applicable
-        conf = obj.parts[part]
-        evidence.append(Evidence("part", f"{part}({name})", conf, policy.detection(conf),
-                                 "detector"))
-    group = tuple(instance.objects)
-    p_task = marginals.tasks.get((group, instance.task), 0.0)
-    learned = set(learned)
-    if (group, instance.task) in learned:
-        n = (feedback_counts or {}).get(group, 0)
-        task_iv, source = policy.task(p_task, n), f"habit (n={n})"
-    else:
-        task_iv, source = policy.task(p_task, 0), "prior"
-    evidence.append(Evidence("task", f"task({instance.task}, {'+'.join(group)})", p_task,
-                             task_iv, source))
-    for name, part, action in instance.actions:
-        p = marginals.actions.get((name, part, action), 0.0)
-        evidence.append(Evidence("action", f"{action}({name}, {part})", p, policy.action(p),
-                                 "OA"))
-
-    antecedent = evidence[0].interval
-    for ev in evidence[1:]:
-        antecedent = antecedent & ev.interval
-    rule = ds.Interval(*instance.interval)
-    result = ds.modus_ponens(antecedent, rule, form=mp_form)
+    objects = _objects if _objects is not None else {o.name: o for o in scene.objects}
+    learned = learned if isinstance(learned, frozenset) else frozenset(learned)
+    evidence = _evidence(instance, objects, marginals, policy, feedback_counts or {}, learned)
+    if evidence is None:
+        return None
+    antecedent = ds.Interval(*_conjoin(evidence))
+    result = ds.modus_ponens(antecedent, _rule_interval(tuple(instance.interval)), form=mp_form)
     bel, pl = float(result.bel), float(result.pl)
-    return FusedCandidate(instance, tuple(evidence), antecedent, bel, pl,
-                          float(ds.confidence(bel, pl)), float(ds.signed_confidence(bel, pl)))
+    signed = float(ds.signed_confidence(result))
+    return FusedCandidate(instance, tuple(evidence), antecedent, bel, pl, abs(signed), signed)
 
 
 def rank_fused(instances: Sequence, scene, marginals, *, rng: random.Random,
@@ -254,9 +315,13 @@ def rank_fused(instances: Sequence, scene, marginals, *, rng: random.Random,
     always gives the same ordering.
     """
     learned = frozenset(learned)
-    fused = [c for c in (fuse(i, scene, marginals, policy=policy,
-                              feedback_counts=feedback_counts, learned=learned,
-                              mp_form=mp_form) for i in instances) if c is not None]
+    objects = {o.name: o for o in scene.objects}
+    fused = []
+    for inst in instances:
+        c = fuse(inst, scene, marginals, policy=policy, feedback_counts=feedback_counts,
+                 learned=learned, mp_form=mp_form, _objects=objects)
+        if c is not None:
+            fused.append(c)
     keys = [rng.random() for _ in fused]
     order = sorted(range(len(fused)),
                    key=lambda k: (-round(fused[k].signed_mu, _TIE_DECIMALS), keys[k]))
