@@ -1,0 +1,109 @@
+"""``intent experiment {habits,timesteps,lr,ablation,all}``: the paper's experiments (SPEC §6)."""
+from __future__ import annotations
+
+import argparse
+import json
+
+HELP = "reproduce the paper's experiments on habit records (SPEC §6)"
+
+EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "all")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("experiment", choices=EXPERIMENTS,
+                        help="which experiment (all: every one, plus report.md)")
+    parser.add_argument("--records", metavar="CSV", action="append", default=[],
+                        help="a subject's records (SPEC §6.1); several times = habit "
+                             "switching in that order (default: the simulated subjects)")
+    parser.add_argument("--out", metavar="DIR", default="results/tmp/experiments",
+                        help="folder for the PNG figures, JSON and report "
+                             "(default: %(default)s)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="seed of the simulated subjects and the tie-breaking")
+    parser.add_argument("--rounds", type=int, default=5,
+                        help="test rounds per record (default: %(default)s)")
+    parser.add_argument("--subjects", type=int, default=3,
+                        help="how many simulated subjects, without --records (1-3)")
+    parser.add_argument("--records-per-group", type=int, default=110,
+                        help="records per group of a simulated subject (default: 110)")
+    parser.add_argument("--test-size", type=int, default=10,
+                        help="last records of each group kept for testing (default: 10)")
+    parser.add_argument("--alpha", type=float, default=0.1,
+                        help="Eq. 2 learning rate α (default: %(default)s)")
+    parser.add_argument("--order", default="recent-first",
+                        choices=("recent-first", "oldest-first"),
+                        help="Eq. 2's i = 1: the most recent or the oldest feedback")
+    parser.add_argument("--learner", action="append", default=None, metavar="NAME",
+                        help="learners to compare with Eq. 2 (default: every registered)")
+    parser.add_argument("--no-progress", action="store_true",
+                        help="no progress bar on stderr")
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    from intent.errors import IntentError
+    from intent.experiments.run import Config, run_experiment
+
+    for name, value, low in (("--rounds", args.rounds, 1), ("--test-size", args.test_size, 1),
+                             ("--records-per-group", args.records_per_group, 2)):
+        if value < low:
+            raise IntentError(f"{name} {value}: must be at least {low}")
+    if not 0.0 < args.alpha <= 1.0:
+        raise IntentError(f"--alpha {args.alpha}: must be in (0, 1]")
+    if not args.records and not 1 <= args.subjects <= 3:
+        raise IntentError(f"--subjects {args.subjects}: between 1 and 3 are defined")
+    if not args.records and args.records_per_group <= args.test_size:
+        raise IntentError(f"--records-per-group {args.records_per_group} must exceed "
+                          f"--test-size {args.test_size}")
+    config = Config(records=[Path(p) for p in args.records], n_subjects=args.subjects,
+                    records_per_group=args.records_per_group, seed=args.seed,
+                    rounds=args.rounds, test_size=args.test_size, alpha=args.alpha,
+                    order=args.order,
+                    learners=tuple(args.learner) if args.learner else None,
+                    logic=args.logic, out=Path(args.out) if args.out else None,
+                    progress=not args.no_progress)
+    result = run_experiment(args.experiment, config)
+    if args.json:
+        print(json.dumps(result, indent=1))
+        return 0
+    print(summarise(args.experiment, result, config.out))
+    return 0
+
+
+def _ms(entry) -> str:
+    if not entry or entry.get("mean") is None:
+        return "–"
+    return f"{entry['mean']:.3f} ± {entry['std']:.3f}"
+
+
+def summarise(name: str, result: dict, out) -> str:
+    """A short human summary of a run (the full numbers are in the JSON and report)."""
+    lines = []
+    ablation = result.get("ablation") if name == "all" else (
+        result if name == "ablation" else None)
+    if ablation is not None:
+        lines.append(f"{'method':<22} {'single':>18} {'multi':>18}")
+        for method, entry in ablation["single"].items():
+            lines.append(f"{method:<22} {_ms(entry):>18} "
+                         f"{_ms(ablation['multi'].get(method)):>18}")
+    timesteps = result.get("timesteps") if name == "all" else (
+        result if name == "timesteps" else None)
+    if timesteps is not None:
+        steps = [str(s) for s in timesteps["steps"]]
+        lines.append(f"interactions after {', '.join(steps)} training steps "
+                     f"({timesteps['subject']}):")
+        for kind in ("single", "multi"):
+            for method, by_step in timesteps[kind].items():
+                lines.append(f"  {kind:<6} {method:<10} "
+                             + "  ".join(_ms(by_step.get(s)) for s in steps))
+    if name == "all":
+        from intent.experiments.report import checks
+        for claim, ok, numbers in checks(result):
+            mark = "n/a " if ok is None else ("ok  " if ok else "FAIL")
+            lines.append(f"[{mark}] {claim}: {numbers}")
+    if name in ("habits", "lr"):
+        lines.append(f"{name}: figures and JSON written")
+    if out is not None:
+        lines.append(f"written to {out}/")
+    return "\n".join(lines)

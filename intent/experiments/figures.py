@@ -1,0 +1,200 @@
+"""The experiments' figures as PNG files (matplotlib, Agg backend: no display needed).
+
+Each function takes the JSON-able dict its experiment returned (so a figure can be redrawn
+from the committed ``*.json`` alone) and writes PNGs named after the paper's figures.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+#: The report's method order and colours (the paper's three, the bound, the baselines).
+METHOD_ORDER = ("E1", "E2", "E3", "oracle", "random", "frequency")
+COLOURS = {"E1": "#d62728", "E2": "#1f77b4", "E3": "#2ca02c", "oracle": "#7f7f7f",
+           "random": "#bcbd22", "frequency": "#9467bd"}
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")               # no display: render to files only
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    _pyplot().close(fig)
+    return path
+
+
+def habits_figures(data: dict, out: Path) -> list[Path]:
+    """Figs. 7 (single objects) and 8 (groups): p per task over the stream's time-steps."""
+    plt = _pyplot()
+    written = []
+    for single, name, title in ((True, "fig7_habits_single.png", "single objects"),
+                                (False, "fig8_habits_multi.png", "multi-object groups")):
+        groups = {g: d for g, d in data["groups"].items() if d["single"] == single}
+        if not groups:
+            continue
+        fig, axes = plt.subplots(len(groups), 1, figsize=(9, 2.6 * len(groups)),
+                                 squeeze=False)
+        for ax, (gname, d) in zip(axes[:, 0], groups.items()):
+            for task in d["tasks"]:
+                ys = [float("nan") if v is None else v for v in d["p"][task]]
+                ax.plot(range(len(ys)), ys, label=task, lw=1.3)
+            for b in d["boundaries"]:
+                ax.axvline(b, color="k", ls=":", lw=1)
+            ax.set_title(f"{gname}: learned p(task) — "
+                         + " → ".join(t["subject"] for t in d["truth"]), fontsize=9)
+            ax.set_ylim(0, 1)
+            ax.set_xlabel("training time-step of this group")
+            ax.set_ylabel("p")
+            ax.legend(fontsize=7, ncol=4, loc="upper right")
+        fig.suptitle(f"Habit learning and switching, {title} "
+                     f"(Eq. 2, α = {data['alpha']}, {data['order']})", fontsize=10)
+        written.append(_save(fig, out / name))
+    return written
+
+
+def _bars(ax, labels, series: dict[str, list], errors: dict[str, list], title: str):
+    import numpy as np
+    names = list(series)
+    width = 0.8 / max(1, len(names))
+    x = np.arange(len(labels))
+    for k, name in enumerate(names):
+        means = [np.nan if v is None else v for v in series[name]]
+        errs = [0 if e is None else e for e in errors[name]]
+        base = name.split("[")[0]
+        ax.bar(x + (k - (len(names) - 1) / 2) * width, means, width, yerr=errs,
+               capsize=2, label=name, color=COLOURS.get(name, None if base == name
+                                                         else COLOURS.get(base)),
+               alpha=1.0 if base == name else 0.55, edgecolor="k", lw=0.4)
+    ax.set_xticks(x)
+    ax.set_xticklabels(labels, fontsize=8)
+    ax.set_ylabel("interactions (mean ± std)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7, ncol=3)
+    ax.set_ylim(bottom=0)
+
+
+def timesteps_figure(data: dict, out: Path) -> list[Path]:
+    """Fig. 9: test interactions after 5, 15, 50 training steps."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    steps = [str(s) for s in data["steps"]]
+    for ax, kind, title in ((axes[0], "single", "(a) single objects"),
+                            (axes[1], "multi", "(b) multi-object groups")):
+        methods = data[kind]
+        series = {m: [methods[m][s]["mean"] for s in steps] for m in methods}
+        errors = {m: [methods[m][s]["std"] for s in steps] for m in methods}
+        _bars(ax, [f"after {s} steps" for s in steps], series, errors,
+              f"{title}, {data['subject']}, {data['rounds']} rounds")
+    return [_save(fig, out / "fig9_timesteps.png")]
+
+
+def lr_figure(data: dict, out: Path) -> list[Path]:
+    """Fig. 10: p(focus task) per α, (a) initial learning, (b) habit switching."""
+    plt = _pyplot()
+    first_end = data["boundaries"][0] if data["boundaries"] else None
+    fig, axes = plt.subplots(1, 2 if first_end is not None else 1, figsize=(11, 3.8),
+                             squeeze=False)
+    label = f"p({data['task']}-{data['group']})"
+    for alpha in data["alphas"]:
+        ys = [float("nan") if v is None else v for v in data["p"][str(alpha)]]
+        end = first_end + 1 if first_end is not None else len(ys)
+        axes[0, 0].plot(range(end), ys[:end], label=f"α = {alpha}", lw=1.2)
+        if first_end is not None:
+            axes[0, 1].plot(range(first_end, len(ys)), ys[first_end:], label=f"α = {alpha}",
+                            lw=1.2)
+    axes[0, 0].set_title(f"(a) initial learning: {label}, {data['truth'][0]['subject']}",
+                         fontsize=9)
+    if first_end is not None:
+        for b in data["boundaries"]:
+            axes[0, 1].axvline(b, color="k", ls=":", lw=1)
+        axes[0, 1].set_title("(b) habit switching: "
+                             + " → ".join(t["subject"] for t in data["truth"]), fontsize=9)
+    for ax in axes[0]:
+        ax.set_xlabel("training time-step of this group")
+        ax.set_ylabel(label)
+        ax.set_ylim(0, 1)
+        ax.legend(fontsize=7)
+    return [_save(fig, out / "fig10_lr.png")]
+
+
+def _per_group_figure(data: dict, method: str, path: Path, title: str) -> Path:
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    for ax, kind, sub in ((axes[0], "single", "(a) single objects"),
+                          (axes[1], "multi", "(b) multi-object groups")):
+        entry = data[kind].get(method, {})
+        groups = entry.get("per_group", {})
+        names = list(groups)
+        means = [groups[g]["mean"] for g in names]
+        stds = [groups[g]["std"] for g in names]
+        ax.bar(names, means, yerr=stds, capsize=3, color=COLOURS.get(method),
+               edgecolor="k", lw=0.4)
+        mean = entry.get("mean")
+        if mean is not None:
+            ax.axhline(mean, color="k", ls="--", lw=1, label=f"mean {mean:.3f}")
+            ax.legend(fontsize=7)
+        ax.set_title(sub, fontsize=9)
+        ax.set_ylabel("interactions (mean ± std)")
+        ax.set_ylim(bottom=0)
+    fig.suptitle(title, fontsize=10)
+    return _save(fig, path)
+
+
+def ablation_figures(data: dict, out: Path) -> list[Path]:
+    """Figs. 11 (E1 per group), 12 (E3 per group), 13 (ablation), and the learners."""
+    plt = _pyplot()
+    written = [
+        _per_group_figure(data, "E1", out / "fig11_action_intent.png",
+                          "Action intent (E1: OA only) after full training"),
+        _per_group_figure(data, "E3", out / "fig12_action_sequence.png",
+                          "Action-sequence intent (E3: OT + OA + D-S) after full training"),
+    ]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    for ax, kind, title in ((axes[0], "single", "(a) single objects"),
+                            (axes[1], "multi", "(b) multi-object groups")):
+        names = [m for m in METHOD_ORDER if m in data[kind]]
+        means = [data[kind][m]["mean"] for m in names]
+        stds = [data[kind][m]["std"] for m in names]
+        ax.bar(names, [0 if m is None else m for m in means],
+               yerr=[0 if s is None else s for s in stds], capsize=3,
+               color=[COLOURS[m] for m in names], edgecolor="k", lw=0.4)
+        for k, m in enumerate(means):
+            if m is not None:
+                ax.text(k, m + 0.05, f"{m:.2f}", ha="center", fontsize=7)
+        ax.set_title(title, fontsize=9)
+        ax.set_ylabel("interactions (mean ± std)")
+        ax.set_ylim(bottom=0)
+    fig.suptitle("Ablation after full training (Table 12)", fontsize=10)
+    written.append(_save(fig, out / "fig13_ablation.png"))
+
+    variants = [k for k in data["single"] if "[" in k]
+    if variants:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+        for ax, kind, title in ((axes[0], "single", "(a) single objects"),
+                                (axes[1], "multi", "(b) multi-object groups")):
+            names = ["E2", "E3", *variants, "oracle"]
+            names = [n for n in names if n in data[kind]]
+            series = {n: [data[kind][n]["mean"]] for n in names}
+            errors = {n: [data[kind][n]["std"]] for n in names}
+            _bars(ax, ["after full training"], series, errors, title)
+        fig.suptitle("Habit learners side by side (Eq. 2 = E2/E3)", fontsize=10)
+        written.append(_save(fig, out / "fig14_learners.png"))
+    return written
+
+
+DRAWERS = {"habits": habits_figures, "timesteps": timesteps_figure, "lr": lr_figure,
+           "ablation": ablation_figures}
+
+
+def draw(name: str, data: dict, out) -> list[Path]:
+    """The PNGs of experiment ``name`` from its result dict, into folder ``out``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    return DRAWERS[name](data, out)
+
+
+__all__ = ["draw", "habits_figures", "timesteps_figure", "lr_figure", "ablation_figures"]

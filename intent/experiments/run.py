@@ -1,0 +1,354 @@
+"""The experiments of SPEC §6.3, each a function from a :class:`Config` to a JSON-able dict.
+
+=========  ==================================================================  ===========
+name       what it measures                                                    paper
+=========  ==================================================================  ===========
+habits     learned p per task over the time-steps, per group, habit switching  Figs. 7, 8
+timesteps  test interactions after 5, 15, 50 training steps, 5 rounds          Fig. 9
+lr         p(use-knife) over time for α ∈ {0.01, 0.05, 0.1, 0.4, 0.7}           Fig. 10
+ablation   E1 / E2 / E3 / oracle / random / frequency after full training,    Figs. 11-13,
+           and the better learners side by side                                Table 12
+all        the four above from one shared training run, plus the report
+=========  ==================================================================  ===========
+
+A *stream* is the list of subjects in the order their habits are lived (habit switching):
+the ``--records`` files in the order given, or the simulated subjects 1, 2, 3. Results are
+given per subject of the stream and pooled over it; the first subject is the paper's
+"initial habit learning" from scratch, the others start from what the previous subject
+taught. ``single`` pools the one-object groups, ``multi`` the attention-ordered pairs.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Sequence
+
+from intent.errors import IntentError
+from intent.experiments import subjects as simulated
+from intent.experiments.methods import Fused, Method, TaskOnly, standard_methods
+from intent.experiments.progress import Progress
+from intent.experiments.protocol import (SubjectData, SubjectRun, evaluate, learn,
+                                         summary)
+from intent.experiments.records import format_group, read_records, write_records
+
+EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "all")
+DEFAULT_LEARNER = "eq2"
+
+
+@dataclass
+class Config:
+    """Everything an experiment run depends on; the defaults are the paper's setting."""
+
+    records: Sequence[Path] = ()          # empty: the simulated subjects
+    n_subjects: int = 3
+    records_per_group: int = simulated.RECORDS_PER_GROUP
+    seed: int = 0
+    rounds: int = 5
+    test_size: int = simulated.TEST_SIZE
+    alpha: float = 0.1
+    order: str = "recent-first"           # Eq. 2's i = 1: the most recent feedback
+    steps: tuple[int, ...] = (5, 15, 50)
+    alphas: tuple[float, ...] = (0.01, 0.05, 0.1, 0.4, 0.7)
+    lr_focus: tuple = simulated.LR_FOCUS
+    learners: tuple[str, ...] | None = None   # None: every registered learner
+    logic: str | None = None
+    out: Path | None = None
+    progress: bool = True
+
+
+@dataclass
+class Context:
+    """What the experiments of one run share: the rule base, the stream, the learned runs."""
+
+    config: Config
+    kb: object
+    stream: list[SubjectData]
+    _runs: dict = field(default_factory=dict)
+    bar: Progress | None = None
+
+    def runs(self, learner_name: str = DEFAULT_LEARNER, **options) -> list[SubjectRun]:
+        """The stream learned by ``learner_name`` (memoised: one training per learner)."""
+        key = (learner_name, tuple(sorted(options.items())))
+        if key not in self._runs:
+            learner = make_learner(learner_name, self.config, **options)
+            self._runs[key] = learn(self.kb, self.stream, learner,
+                                    test_size=self.config.test_size,
+                                    progress=self.bar.advance if self.bar else None)
+        return self._runs[key]
+
+    def label(self, text: str) -> None:
+        if self.bar is not None:
+            self.bar.set_label(text)
+
+
+# -- learners -----------------------------------------------------------------------------
+
+def learner_names(config: Config) -> list[str]:
+    """The default learner first, then the others compared with it."""
+    from intent import habits
+    registry = getattr(habits, "LEARNERS", {"eq2": habits.Eq2Learner})
+    names = list(config.learners) if config.learners is not None else list(registry)
+    for name in names:
+        if name not in registry:
+            raise IntentError(f"learner {name!r}: known learners are {', '.join(registry)}")
+    if DEFAULT_LEARNER in names:
+        names.remove(DEFAULT_LEARNER)
+    return [DEFAULT_LEARNER, *names]
+
+
+def make_learner(name: str, config: Config, **options):
+    """A fresh learner: Eq. 2 with the run's α, weight order and the paper's initial 0.1."""
+    from intent import habits
+    if name == DEFAULT_LEARNER:
+        return habits.Eq2Learner(alpha=options.get("alpha", config.alpha), initial=0.1,
+                                 order=options.get("order", config.order))
+    registry = getattr(habits, "LEARNERS", {})
+    if name not in registry:
+        raise IntentError(f"learner {name!r}: known learners are {', '.join(registry)}")
+    return registry[name](**options)
+
+
+# -- the stream ---------------------------------------------------------------------------
+
+def build_stream(config: Config) -> list[SubjectData]:
+    """The records files in order, or the simulated subjects (written to ``out``)."""
+    if config.records:
+        stream = []
+        for path in config.records:
+            name = Path(path).stem
+            names = [s.name for s in stream]
+            if name in names:                  # the same file twice is a valid stream
+                name = f"{name}#{names.count(name) + 1}"
+            stream.append(SubjectData(name, read_records(path), None))
+        return stream
+    stream = []
+    for index, subject in enumerate(simulated.subjects(config.n_subjects)):
+        records = simulated.generate(subject, config.seed, index, config.records_per_group)
+        stream.append(SubjectData(subject.name, records, subject.distributions))
+        if config.out is not None:
+            write_records(Path(config.out) / "subjects" / f"{subject.name}.csv", records)
+    return stream
+
+
+def make_context(config: Config) -> Context:
+    from intent.experiments.knowledge import KnowledgeBase
+    stream = build_stream(config)
+    kb = KnowledgeBase(config.logic)
+    for subject in stream:
+        kb.check_records(subject.records)
+    return Context(config, kb, stream)
+
+
+# -- experiments --------------------------------------------------------------------------
+
+def habits_experiment(ctx: Context) -> dict:
+    """Figs. 7/8: the learned p of every task of every group after each training step."""
+    ctx.label("habits")
+    runs = ctx.runs()
+    groups = {}
+    for group in _groups(runs):
+        tasks = ctx.kb.group(group).tasks
+        series = {t: [] for t in tasks}
+        truth = []
+        boundaries = []
+        for run in runs:
+            g = run.groups.get(group)
+            if g is None:
+                continue
+            states = g.states if not series[tasks[0]] else g.states[1:]
+            for state in states:
+                for t in tasks:
+                    series[t].append(state.habits.get(t))
+            boundaries.append(len(series[tasks[0]]) - 1)
+            truth.append({"subject": run.name, "source": g.truth_source, "p": g.truth})
+        groups[format_group(group)] = {"single": len(group) == 1, "tasks": list(tasks),
+                                       "p": series, "boundaries": boundaries[:-1],
+                                       "truth": truth}
+    return {"experiment": "habits", "learner": DEFAULT_LEARNER, "alpha": ctx.config.alpha,
+            "order": ctx.config.order, "subjects": [r.name for r in runs], "groups": groups}
+
+
+def timesteps_experiment(ctx: Context) -> dict:
+    """Fig. 9: test interactions after 5, 15, 50 training steps (E2, and E3 beside it)."""
+    ctx.label("timesteps")
+    cfg = ctx.config
+    methods = {m.name: m for m in (TaskOnly(), Fused())}
+    methods.update({k: v for k, v in standard_methods().items()
+                    if k in ("frequency", "oracle")})
+    runs = ctx.runs()
+    per_subject = []
+    for run in runs:
+        entry = {"subject": run.name}
+        for kind, groups in _kinds(run):
+            entry[kind] = {
+                name: {str(step): summary(v for g in groups for v in evaluate(
+                    method, ctx.kb, g, step, rounds=cfg.rounds, seed=cfg.seed))
+                    for step in cfg.steps}
+                for name, method in methods.items()}
+        per_subject.append(entry)
+    first = per_subject[0]
+    return {"experiment": "timesteps", "steps": list(cfg.steps), "rounds": cfg.rounds,
+            "subject": first["subject"], "single": first["single"], "multi": first["multi"],
+            "per_subject": per_subject}
+
+
+def lr_experiment(ctx: Context) -> dict:
+    """Fig. 10: p(focus task) over time for each α, initial learning and habit switching.
+
+    Also the E2 test interactions after full training per α, pooled over the stream.
+    """
+    ctx.label("lr")
+    cfg = ctx.config
+    group, task = tuple(cfg.lr_focus[0]), cfg.lr_focus[1]
+    series, boundaries, interactions = {}, [], {}
+    e2 = TaskOnly()
+    for alpha in cfg.alphas:
+        runs = ctx.runs(DEFAULT_LEARNER, alpha=alpha)
+        p, bounds = [], []
+        for run in runs:
+            g = run.groups.get(group)
+            if g is None:
+                continue
+            states = g.states if not p else g.states[1:]
+            p.extend(s.habits.get(task) for s in states)
+            bounds.append(len(p) - 1)
+        series[str(alpha)] = p
+        boundaries = bounds[:-1]
+        values = [v for run in runs for g in run.groups.values()
+                  for v in evaluate(e2, ctx.kb, g, rounds=cfg.rounds, seed=cfg.seed)]
+        interactions[str(alpha)] = summary(values)
+    if not any(series.values()):
+        raise IntentError(f"lr: no records of group {format_group(group)} in the stream")
+    runs = ctx.runs()
+    truth = [{"subject": r.name, "p": r.groups[group].truth.get(task)}
+             for r in runs if group in r.groups]
+    return {"experiment": "lr", "group": format_group(group), "task": task,
+            "alphas": list(cfg.alphas), "p": series, "boundaries": boundaries,
+            "truth": truth, "E2_after_training": interactions}
+
+
+def ablation_experiment(ctx: Context) -> dict:
+    """Table 12, Figs. 11-13: every method after full training; better learners beside."""
+    ctx.label("ablation")
+    cfg = ctx.config
+    methods = standard_methods()
+    learners = learner_names(cfg)
+    variants: list[tuple[str, Method, list[SubjectRun]]] = []
+    base_runs = ctx.runs()
+    for name, method in methods.items():
+        variants.append((name, method, base_runs))
+    extra = [(f"eq2-{other}", {"order": other}) for other in ("recent-first", "oldest-first")
+             if other != cfg.order]
+    for learner in learners[1:]:
+        extra.append((learner, {}))
+    for label, options in extra:
+        name = DEFAULT_LEARNER if label.startswith("eq2-") else label
+        runs = ctx.runs(name, **options)
+        for method in (TaskOnly(), Fused()):
+            variants.append((f"{method.name}[{label}]", method, runs))
+
+    result: dict = {"single": {}, "multi": {}}
+    oracle_sources = ", ".join(sorted({g.truth_source for r in base_runs
+                                       for g in r.groups.values()}))
+    for name, method, runs in variants:
+        pooled = {"single": [], "multi": []}
+        per_group: dict[str, dict] = {"single": {}, "multi": {}}
+        per_subject: dict[str, dict] = {"single": {}, "multi": {}}
+        for run in runs:
+            for kind, groups in _kinds(run):
+                subject_values = []
+                for g in groups:
+                    values = evaluate(method, ctx.kb, g, rounds=cfg.rounds, seed=cfg.seed)
+                    per_group[kind].setdefault(format_group(g.group), []).extend(values)
+                    subject_values.extend(values)
+                pooled[kind].extend(subject_values)
+                per_subject[kind][run.name] = summary(subject_values)
+        for kind in ("single", "multi"):
+            entry = summary(pooled[kind])
+            entry["per_group"] = {gname: summary(v) for gname, v in per_group[kind].items()}
+            entry["per_subject"] = per_subject[kind]
+            if name == "oracle":
+                entry["source"] = oracle_sources
+            result[kind][name] = entry
+    return result
+
+
+def all_experiments(ctx: Context) -> dict:
+    return {"habits": habits_experiment(ctx), "timesteps": timesteps_experiment(ctx),
+            "lr": lr_experiment(ctx), "ablation": ablation_experiment(ctx)}
+
+
+RUNNERS: dict[str, Callable[[Context], dict]] = {
+    "habits": habits_experiment, "timesteps": timesteps_experiment, "lr": lr_experiment,
+    "ablation": ablation_experiment, "all": all_experiments}
+
+
+def run_experiment(name: str, config: Config) -> dict:
+    """Run one experiment (or ``all``); write its figures, JSON (and report) to ``out``."""
+    if name not in RUNNERS:
+        raise IntentError(f"experiment {name!r}: expected one of {', '.join(EXPERIMENTS)}")
+    ctx = make_context(config)
+    ctx.bar = Progress(_work(name, ctx), f"experiment {name}", enabled=config.progress)
+    try:
+        result = RUNNERS[name](ctx)
+    finally:
+        ctx.bar.close()
+    if config.out is not None:
+        write_outputs(name, result, config, ctx)
+    return result
+
+
+def write_outputs(name: str, result: dict, config: Config, ctx: Context) -> list[Path]:
+    """PNG figures and JSON per experiment; ``all`` adds report.md."""
+    from intent.experiments import figures, report
+    out = Path(config.out)
+    out.mkdir(parents=True, exist_ok=True)
+    parts = result if name == "all" else {name: result}
+    written = []
+    for part, data in parts.items():
+        path = out / f"{part}.json"
+        path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+        written.append(path)
+        written.extend(figures.draw(part, data, out))
+    if name == "all":
+        written.append(report.write(result, out, describe(config, ctx)))
+    return written
+
+
+def describe(config: Config, ctx: Context) -> dict:
+    """The run's settings, for the report and the JSON files."""
+    return {"records": [str(p) for p in config.records] or "simulated subjects",
+            "subjects": [s.name for s in ctx.stream], "seed": config.seed,
+            "rounds": config.rounds, "test_size": config.test_size, "alpha": config.alpha,
+            "order": config.order, "records_per_group": config.records_per_group}
+
+
+def _groups(runs: Sequence[SubjectRun]) -> list[tuple]:
+    seen: list[tuple] = []
+    for run in runs:
+        for group in run.groups:
+            if group not in seen:
+                seen.append(group)
+    singles = [g for g in seen if len(g) == 1]
+    return singles + [g for g in seen if len(g) > 1]
+
+
+def _kinds(run: SubjectRun):
+    groups = list(run.groups.values())
+    yield "single", [g for g in groups if g.single]
+    yield "multi", [g for g in groups if not g.single]
+
+
+def _work(name: str, ctx: Context) -> int:
+    """Training steps the run will do (one learner pass over the stream per learner)."""
+    steps = sum(len(s.records) for s in ctx.stream)
+    passes = {"habits": 1, "timesteps": 1, "lr": 1 + len(ctx.config.alphas),
+              "ablation": 2 + len(learner_names(ctx.config)) - 1}
+    passes["all"] = passes["lr"] + passes["ablation"] - 1
+    return steps * passes[name]
+
+
+__all__ = ["EXPERIMENTS", "Config", "Context", "run_experiment", "make_context",
+           "build_stream", "habits_experiment", "timesteps_experiment", "lr_experiment",
+           "ablation_experiment", "all_experiments", "learner_names", "make_learner"]
