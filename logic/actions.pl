@@ -1,0 +1,13 @@
+% Atomic actions (paper §3.2.2; SPEC §2): the primitives the arm can execute.
+%
+% action_name(A): one fact per atomic action.
+action_name(grasp).
+action_name(pourWith).
+action_name(placeOn).
+action_name(push).
+action_name(press).
+action_name(cutWith).
+action_name(poundWith).
+action_name(brushWith).
+action_name(scoopWith).
+action_name(insertInTo).
