@@ -1,0 +1,232 @@
+"""User profiles on disk: creation, refusal of bad files (left untouched), locking, two
+writers, and the crash test (SIGKILL during writes)."""
+import fcntl
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+from intent.errors import ProfileError
+from intent.habits import DirichletMixtureLearner, Eq2Learner, make_learner
+from intent.profile import FORMAT, VERSION, Profile
+
+PRIORS = {"use": 0.9, "pass": 0.8, "grasp": 0.6}
+
+
+def test_open_creates_records_and_a_second_open_sees_it(tmp_path):
+    path = tmp_path / "alice.json"
+    profile = Profile.open(path)
+    assert path.exists() and profile.history == () and isinstance(profile.learner, Eq2Learner)
+    p = profile.record("knife", PRIORS, "use")
+    assert p["use"] == pytest.approx(0.19)
+    data = json.loads(path.read_text())
+    assert data["format"] == FORMAT and data["version"] == VERSION
+    again = Profile.open(path)
+    assert again.history == ({"step": 1, "group": "knife", "task": "use", "priors": PRIORS},)
+    assert again.habits() == profile.habits() == {(("knife",), t): pytest.approx(v)
+                                                  for t, v in p.items()}
+    assert os.stat(path).st_mode & 0o777 == 0o600
+
+
+def test_learner_choice_is_stored_and_checked(tmp_path):
+    path = tmp_path / "bob.json"
+    Profile.open(path, learner=DirichletMixtureLearner()).record(("bottle", "mug"),
+                                                                 PRIORS, "pass")
+    again = Profile.open(path)
+    assert isinstance(again.learner, DirichletMixtureLearner)
+    assert Profile.open(path, learner=DirichletMixtureLearner()).revision == again.revision
+    with pytest.raises(ProfileError, match="holds learner dirichlet-mix"):
+        Profile.open(path, learner=Eq2Learner())
+
+
+def test_replay_feeds_the_history_to_another_learner(tmp_path):
+    profile = Profile.open(tmp_path / "c.json")
+    for task in ["use", "use", "pass", "grasp", "use"]:
+        profile.record("knife", PRIORS, task)
+    replayed = profile.replay(make_learner("eq2"))
+    assert replayed.to_dict() == profile.learner.to_dict()
+
+
+def test_a_failed_record_changes_neither_memory_nor_disk(tmp_path):
+    path = tmp_path / "d.json"
+    profile = Profile.open(path)
+    profile.record("knife", PRIORS, "use")
+    before, state = path.read_bytes(), profile.learner.to_dict()
+    with pytest.raises(Exception):
+        profile.record("knife", PRIORS, "fly")
+    assert path.read_bytes() == before and profile.learner.to_dict() == state
+    assert len(profile.history) == 1
+
+
+def test_missing_directory_is_a_clear_error(tmp_path):
+    with pytest.raises(ProfileError, match="does not exist"):
+        Profile.open(tmp_path / "nowhere" / "p.json")
+
+
+# --- refused and untouched ----------------------------------------------------------------
+
+def valid_profile_bytes(tmp_path) -> bytes:
+    path = tmp_path / "template.json"
+    Profile.open(path).record("knife", PRIORS, "use")
+    return path.read_bytes()
+
+
+def mutate(raw: bytes, **changes) -> bytes:
+    data = json.loads(raw)
+    for key, value in changes.items():
+        data[key] = value
+    return json.dumps(data).encode()
+
+
+BAD_FILES = {
+    "truncated": (lambda good: good[: len(good) // 2], "invalid JSON at line"),
+    "empty": (lambda good: b"", "invalid JSON"),
+    "binary": (lambda good: b"\xff\xfe\x00garbage", "not UTF-8"),
+    "foreign": (lambda good: b'{"name": "some other app", "settings": {}}', "not a profile"),
+    "a list": (lambda good: b"[1, 2, 3]", "not a profile"),
+    "newer": (lambda good: mutate(good, version=VERSION + 1), "newer than this program"),
+    "bad version": (lambda good: mutate(good, version="one"), "version"),
+    "bad learner": (lambda good: mutate(good, learner={"name": "magic"}), "unknown learner"),
+    "bad history": (lambda good: mutate(good, history=[{"step": 5}]), r"history\[0\]\.step"),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(BAD_FILES))
+def test_bad_files_are_refused_with_one_line_and_left_untouched(tmp_path, kind):
+    make, message = BAD_FILES[kind]
+    path = tmp_path / "user.json"
+    path.write_bytes(make(valid_profile_bytes(tmp_path)))
+    os.utime(path, ns=(1_000_000_000, 1_000_000_000))
+    before = (path.read_bytes(), os.stat(path).st_mtime_ns)
+    listing = sorted(os.listdir(tmp_path))
+    for attempt in (lambda: Profile.open(path), lambda: Profile.load(path),
+                    lambda: Profile.open(path, learner=Eq2Learner())):
+        with pytest.raises(ProfileError, match=message) as info:
+            attempt()
+        text = str(info.value)
+        assert str(path) in text and "\n" not in text and "untouched" in text
+    assert (path.read_bytes(), os.stat(path).st_mtime_ns) == before
+    assert sorted(os.listdir(tmp_path)) == listing
+
+
+# --- locking and two writers --------------------------------------------------------------
+
+def test_a_held_lock_makes_a_second_writer_fail_clearly_after_waiting(tmp_path):
+    path = tmp_path / "e.json"
+    profile = Profile.open(path, lock_timeout=0.2)
+    before = path.read_bytes()
+    with open(str(path) + ".lock", "w") as holder:
+        fcntl.flock(holder, fcntl.LOCK_EX)
+        holder.write("4242\n")
+        holder.flush()
+        t0 = time.monotonic()
+        with pytest.raises(ProfileError, match=r"locked by another writer \(pid 4242\)"):
+            profile.record("knife", PRIORS, "use")
+        assert time.monotonic() - t0 >= 0.2
+        assert path.read_bytes() == before and profile.history == ()
+    profile.record("knife", PRIORS, "use")  # released: the next write goes through
+    assert len(Profile.open(path).history) == 1
+
+
+WRITER = textwrap.dedent("""
+    import sys
+    from intent.profile import Profile
+    path, task, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
+    priors = {"use": 0.9, "pass": 0.8, "grasp": 0.6}
+    profile = Profile.open(path)
+    for _ in range(n):
+        profile.record(("knife", "table"), priors, task)
+""")
+
+
+def test_two_writers_at_once_lose_nothing(tmp_path):
+    path = tmp_path / "shared.json"
+    Profile.open(path)
+    n = 25
+    writers = [subprocess.Popen([sys.executable, "-c", WRITER, str(path), task, str(n)])
+               for task in ("use", "pass")]
+    for w in writers:
+        assert w.wait(timeout=60) == 0
+    profile = Profile.open(path)
+    tasks = [r["task"] for r in profile.history]
+    assert len(tasks) == 2 * n and tasks.count("use") == n and tasks.count("pass") == n
+    assert [r["step"] for r in profile.history] == list(range(1, 2 * n + 1))
+    # the learner is exactly the replay of the interleaved history: no update was lost
+    assert profile.replay(make_learner("eq2")).to_dict() == profile.learner.to_dict()
+    assert profile.revision == 2 * n + 1
+
+
+def test_save_refuses_to_overwrite_another_writers_work(tmp_path):
+    path = tmp_path / "f.json"
+    mine, theirs = Profile.open(path), Profile.open(path)
+    theirs.record("knife", PRIORS, "pass")
+    mine.learner.update("knife", PRIORS, "use")
+    with pytest.raises(ProfileError, match="changed on disk by another writer"):
+        mine.save()
+    assert [r["task"] for r in Profile.open(path).history] == ["pass"]
+    # record() merges instead: it re-reads under the lock and applies its step on top
+    mine.record("knife", PRIORS, "grasp")
+    assert [r["task"] for r in Profile.open(path).history] == ["pass", "grasp"]
+
+
+# --- the crash test -----------------------------------------------------------------------
+
+CRASHER = textwrap.dedent("""
+    import random, sys
+    from intent.profile import Profile
+    tasks = ("use", "pass", "grasp")
+    priors = {"use": 0.9, "pass": 0.8, "grasp": 0.6}
+    profile = Profile.open(sys.argv[1])
+    step = len(profile.history)
+    print("ready", step, flush=True)
+    while True:
+        task = tasks[random.Random(step).randrange(3)]   # the task of a step: a function of it
+        profile.record("knife" if step % 2 else ("bottle", "mug"), priors, task)
+        step += 1
+        print(step, flush=True)                              # acknowledged: it is on disk
+""")
+
+
+def expected_task(step_index: int) -> str:
+    return ("use", "pass", "grasp")[random.Random(step_index).randrange(3)]
+
+
+def test_sigkill_during_writes_leaves_the_old_or_the_new_complete_profile(tmp_path):
+    path = tmp_path / "crash.json"
+    rng = random.Random(1992)
+    acknowledged, kills_mid_run, kills_mid_save = 0, 0, 0
+    for _ in range(40):
+        child = subprocess.Popen([sys.executable, "-c", CRASHER, str(path)],
+                                 stdout=subprocess.PIPE, text=True)
+        ready = child.stdout.readline().split()
+        assert ready[0] == "ready" and int(ready[1]) == acknowledged
+        time.sleep(rng.uniform(0.0, 0.08))
+        child.send_signal(signal.SIGKILL)
+        out = child.stdout.read().split()
+        child.wait()
+        child.stdout.close()
+        # a temporary left behind: the kill hit a save between creating it and the rename
+        kills_mid_save += any(p.name.endswith(".tmp") for p in tmp_path.iterdir())
+        if out:
+            acknowledged = int(out[-1])
+            kills_mid_run += 1
+        profile = Profile.open(path)        # loads: never half-written
+        n = len(profile.history)
+        # nothing acknowledged is lost; at most the one step in flight got in as well
+        assert acknowledged <= n <= acknowledged + 1
+        acknowledged = n
+        assert [r["task"] for r in profile.history] == [expected_task(i) for i in range(n)]
+        assert profile.replay(make_learner("eq2")).to_dict() == profile.learner.to_dict()
+    print(f"\n{kills_mid_run} kills while recording, {kills_mid_save} inside a save, "
+          f"{acknowledged} steps on disk")
+    assert kills_mid_run >= 20 and acknowledged > 100
+    assert kills_mid_save >= 1  # the test did hit writes in progress (about 1 kill in 4 does)
+    # temporaries of killed writers are cleared by the next write
+    Profile.open(path).record("knife", PRIORS, "use")
+    assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")] == []
