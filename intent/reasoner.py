@@ -64,25 +64,28 @@ class Reasoner:
         self.unsure_mu = float(unsure_mu)
         self.mp_form = mp_form
         self.rng = random.Random(seed)
-        self.profile = self._open_profile(profile)
-        if learner is not None:
-            self.learner = learner
-        elif self.profile is not None:
-            self.learner = self.profile.learner
-        else:
-            self.learner = _default_learner()
+        self.profile = self._open_profile(profile, learner)
+        # Without a profile the learner lives here; with one it is the profile's (which may
+        # replace it when it re-reads the file under its lock), see the ``learner`` property.
+        self._learner = learner if learner is not None else (
+            None if self.profile is not None else _default_learner())
         self._prepared: dict[tuple, _Prepared] = {}
 
     # -- scenes ---------------------------------------------------------------------------
 
     @staticmethod
-    def _open_profile(profile):
+    def _open_profile(profile, learner):
         if profile is None:
             return None
         if isinstance(profile, (str, Path)):
             from intent.profile import Profile
-            return Profile.open(profile)
+            return Profile.open(profile, learner)
         return profile
+
+    @property
+    def learner(self):
+        """The habit learner: the profile's, else this Reasoner's own (in memory)."""
+        return self.profile.learner if self.profile is not None else self._learner
 
     def load_scene(self, path) -> object:
         """A scene from a JSON file, validated against this Reasoner's rule base."""
@@ -124,8 +127,6 @@ class Reasoner:
 
     def habits(self, scene) -> dict[tuple, float]:
         """``{(group, task): p}`` of what this user has learned for the scene's groups."""
-        if self.learner is None:
-            return {}
         out = {}
         for group in self.groups(scene):
             for task, p in self.learner.probabilities(group).items():
@@ -133,11 +134,8 @@ class Reasoner:
         return out
 
     def feedback_count(self, group: tuple) -> int:
-        """How many feedbacks the learner has for ``group`` (0 if it cannot say)."""
-        count = getattr(self.learner, "feedback_count", None)
-        if callable(count):
-            return int(count(group))
-        return 0
+        """How many feedbacks the learner has for ``group`` (for the habit reliability)."""
+        return int(self.learner.feedback_count(group))
 
     # -- ranking --------------------------------------------------------------------------
 
@@ -200,26 +198,16 @@ class Reasoner:
         if task not in priors:
             raise IntentError(f"feedback: task {task!r} is not a task of "
                               f"{'+'.join(group)} (its tasks: {', '.join(priors)})")
-        if self.learner is None:
-            raise IntentError("feedback: no habit learner available")
         before = dict(self.learner.probabilities(group))
-        self.learner.update(group, priors, task)
-        after = dict(self.learner.probabilities(group))
-        saved = None
         if self.profile is not None:
-            self._record(group, task)
-            self.profile.save()
-            saved = str(getattr(self.profile, "path", "")) or None
+            # learn, append to the history and save atomically, under the profile's lock
+            after = dict(self.profile.record(group, priors, task))
+            saved = str(self.profile.path)
+        else:
+            after = dict(self.learner.update(group, priors, task))
+            saved = None
         return {"group": list(group), "task": task, "before": before, "after": after,
                 "saved": saved}
-
-    def _record(self, group: tuple, task: str) -> None:
-        history = getattr(self.profile, "history", None)
-        record = getattr(self.profile, "record", None)
-        if callable(record):
-            record(group, task)
-        elif isinstance(history, list):
-            history.append({"objects": "+".join(group), "task": task})
 
     # -- export ---------------------------------------------------------------------------
 
@@ -230,12 +218,9 @@ class Reasoner:
 
 
 def _default_learner():
-    """The paper's Eq. 2 learner with its defaults, or None if habits are not installed."""
-    try:
-        from intent.habits import Eq2Learner
-    except ImportError:
-        return None
-    return Eq2Learner()
+    """The default habit learner of :mod:`intent.habits` (the paper's Eq. 2)."""
+    from intent.habits import make_learner
+    return make_learner()
 
 
 __all__ = ["Reasoner", "MODES"]
