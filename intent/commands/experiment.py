@@ -83,9 +83,9 @@ def summarise(name: str, result: dict, out) -> str:
     ablation = result.get("ablation") if name == "all" else (
         result if name == "ablation" else None)
     if ablation is not None:
-        lines.append(f"{'method':<22} {'single':>18} {'multi':>18}")
+        lines.append(f"{'method':<26} {'single':>18} {'multi':>18}")
         for method, entry in ablation["single"].items():
-            lines.append(f"{method:<22} {_ms(entry):>18} "
+            lines.append(f"{method:<26} {_ms(entry):>18} "
                          f"{_ms(ablation['multi'].get(method)):>18}")
     timesteps = result.get("timesteps") if name == "all" else (
         result if name == "timesteps" else None)
@@ -95,7 +95,7 @@ def summarise(name: str, result: dict, out) -> str:
                      f"({timesteps['subject']}):")
         for kind in ("single", "multi"):
             for method, by_step in timesteps[kind].items():
-                lines.append(f"  {kind:<6} {method:<10} "
+                lines.append(f"  {kind:<6} {method:<26} "
                              + "  ".join(_ms(by_step.get(s)) for s in steps))
     if name == "all":
         from intent.experiments.report import checks

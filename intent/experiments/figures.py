@@ -44,6 +44,8 @@ def habits_figures(data: dict, out: Path) -> list[Path]:
                 ax.plot(range(len(ys)), ys, label=task, lw=1.3)
             for b in d["boundaries"]:
                 ax.axvline(b, color="k", ls=":", lw=1)
+            _truth_segments(ax, d["boundaries"], len(d["p"][d["tasks"][0]]),
+                            [t["p"] for t in d["truth"]], d["tasks"])
             ax.set_title(f"{gname}: learned p(task) — "
                          + " → ".join(t["subject"] for t in d["truth"]), fontsize=9)
             ax.set_ylim(0, 1)
@@ -54,6 +56,18 @@ def habits_figures(data: dict, out: Path) -> list[Path]:
                      f"(Eq. 2, α = {data['alpha']}, {data['order']})", fontsize=10)
         written.append(_save(fig, out / name))
     return written
+
+
+def _truth_segments(ax, boundaries, length, truths, tasks):
+    """Dashed lines at each subject's true p of each task, over that subject's steps."""
+    starts = [0, *boundaries]
+    ends = [*boundaries, length - 1]
+    colours = [line.get_color() for line in ax.get_lines()]
+    for start, end, truth in zip(starts, ends, truths):
+        for k, task in enumerate(tasks):
+            if task in truth:
+                ax.hlines(truth[task], start, end, colors=colours[k % len(colours)],
+                          linestyles="--", lw=0.8, alpha=0.7)
 
 
 def _bars(ax, labels, series: dict[str, list], errors: dict[str, list], title: str):
@@ -84,7 +98,8 @@ def timesteps_figure(data: dict, out: Path) -> list[Path]:
     steps = [str(s) for s in data["steps"]]
     for ax, kind, title in ((axes[0], "single", "(a) single objects"),
                             (axes[1], "multi", "(b) multi-object groups")):
-        methods = data[kind]
+        # the paper's E2 with E3, the bound and the counting baseline; learners: fig. 14
+        methods = {m: v for m, v in data[kind].items() if "[" not in m}
         series = {m: [methods[m][s]["mean"] for s in steps] for m in methods}
         errors = {m: [methods[m][s]["std"] for s in steps] for m in methods}
         _bars(ax, [f"after {s} steps" for s in steps], series, errors,
@@ -106,6 +121,13 @@ def lr_figure(data: dict, out: Path) -> list[Path]:
         if first_end is not None:
             axes[0, 1].plot(range(first_end, len(ys)), ys[first_end:], label=f"α = {alpha}",
                             lw=1.2)
+    n = len(data["p"][str(data["alphas"][0])])
+    starts, ends = [0, *data["boundaries"]], [*data["boundaries"], n - 1]
+    for k, (start, end, t) in enumerate(zip(starts, ends, data["truth"])):
+        if t["p"] is not None:
+            ax = axes[0, 0] if k == 0 or first_end is None else axes[0, 1]
+            ax.hlines(t["p"], start, end, colors="k", linestyles="--", lw=0.9,
+                      label="true p" if k < 2 else None)
     axes[0, 0].set_title(f"(a) initial learning: {label}, {data['truth'][0]['subject']}",
                          fontsize=9)
     if first_end is not None:
@@ -173,15 +195,19 @@ def ablation_figures(data: dict, out: Path) -> list[Path]:
 
     variants = [k for k in data["single"] if "[" in k]
     if variants:
-        fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+        fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
         for ax, kind, title in ((axes[0], "single", "(a) single objects"),
                                 (axes[1], "multi", "(b) multi-object groups")):
-            names = ["E2", "E3", *variants, "oracle"]
-            names = [n for n in names if n in data[kind]]
-            series = {n: [data[kind][n]["mean"]] for n in names}
-            errors = {n: [data[kind][n]["std"]] for n in names}
-            _bars(ax, ["after full training"], series, errors, title)
-        fig.suptitle("Habit learners side by side (Eq. 2 = E2/E3)", fontsize=10)
+            names = [n for n in ("E2", "E3", *variants, "frequency", "oracle")
+                     if n in data[kind]]
+            series = {n: [data[kind][n]["mean"], data[kind][n]["training"]["mean"]]
+                      for n in names}
+            errors = {n: [data[kind][n]["std"], data[kind][n]["training"]["std"]]
+                      for n in names}
+            _bars(ax, ["test, after full training", "training records (lived)"], series,
+                  errors, title)
+        fig.suptitle("Habit learners side by side (plain E2/E3 = Eq. 2, the default)",
+                     fontsize=10)
         written.append(_save(fig, out / "fig14_learners.png"))
     return written
 

@@ -60,8 +60,9 @@ def checks(results: dict) -> list[tuple[str, bool | None, str]]:
                     e2 <= oracle * (1 + E2_VS_ORACLE_TOLERANCE),
                     f"E2 {e2:.3f} vs oracle {oracle:.3f} ({_pct(e2, oracle)})"))
     steps = [str(s) for s in ts["steps"]]
-    for kind, label in (("single", "single objects"), ("multi", "multi-object groups")):
-        e2 = ts[kind].get("E2", {})
+    for kind, label in (("all", "all groups pooled"), ("single", "single objects"),
+                        ("multi", "multi-object groups")):
+        e2 = ts.get(kind, {}).get("E2", {})
         first, last = e2.get(steps[0], {}).get("mean"), e2.get(steps[-1], {}).get("mean")
         if first is None or last is None:
             out.append((f"fewer interactions after {steps[-1]} steps than after {steps[0]} "
@@ -135,8 +136,8 @@ def render(results: dict, settings: dict) -> str:
               f"{ts['rounds']} times.", "",
               "| method | kind | " + " | ".join(f"after {s}" for s in steps) + " |",
               "|---|---|" + "---|" * len(steps)]
-    for kind in ("single", "multi"):
-        for m, by_step in ts[kind].items():
+    for kind in ("single", "multi", "all"):
+        for m, by_step in ts.get(kind, {}).items():
             lines.append(f"| {m} | {kind} | "
                          + " | ".join(_ms(by_step.get(s)) for s in steps) + " |")
 
@@ -166,6 +167,15 @@ def render(results: dict, settings: dict) -> str:
     return "\n".join(lines)
 
 
+def _order(means: dict) -> str:
+    """``"E2 = E3 < E1"``: methods by mean, fewest interactions first (3 decimals)."""
+    names = sorted(means, key=lambda m: (round(means[m], 3), m))
+    text = names[0]
+    for prev, name in zip(names, names[1:]):
+        text += (" = " if round(means[prev], 3) == round(means[name], 3) else " < ") + name
+    return text
+
+
 def commentary(results: dict) -> list[str]:
     """Plain statements of where our numbers agree with the paper's and where not."""
     ab = results["ablation"]
@@ -175,11 +185,11 @@ def commentary(results: dict) -> list[str]:
         if None in (e1, e2, e3):
             continue
         p = PAPER_TABLE_12[kind]
-        order_ours = sorted(("E1", "E2", "E3"), key=lambda m: _mean(ab, kind, m))
-        order_paper = sorted(("E1", "E2", "E3"), key=lambda m: p[m])
+        ours = {m: _mean(ab, kind, m) for m in ("E1", "E2", "E3")}
+        order_ours, order_paper = _order(ours), _order(p)
         same = order_ours == order_paper
         out.append(f"- {label}: our order (fewest interactions first) is "
-                   f"{' < '.join(order_ours)}; the paper's is {' ≤ '.join(order_paper)} — "
+                   f"{order_ours}; the paper's is {order_paper} — "
                    f"{'the same' if same else 'different'}. E3 vs E2: ours "
                    f"{_pct(e3, e2)}, paper {_pct(p['E3'], p['E2'])}; E3 vs E1: ours "
                    f"{_pct(e3, e1)}, paper {_pct(p['E3'], p['E1'])}.")

@@ -29,7 +29,7 @@ from intent.experiments import subjects as simulated
 from intent.experiments.methods import Fused, Method, TaskOnly, standard_methods
 from intent.experiments.progress import Progress
 from intent.experiments.protocol import (SubjectData, SubjectRun, evaluate, learn,
-                                         summary)
+                                         summary, training_interactions)
 from intent.experiments.records import format_group, read_records, write_records
 
 EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "all")
@@ -69,9 +69,9 @@ class Context:
 
     def runs(self, learner_name: str = DEFAULT_LEARNER, **options) -> list[SubjectRun]:
         """The stream learned by ``learner_name`` (memoised: one training per learner)."""
-        key = (learner_name, tuple(sorted(options.items())))
+        learner = make_learner(learner_name, self.config, **options)
+        key = (learner_name, json.dumps(learner.options(), sort_keys=True))
         if key not in self._runs:
-            learner = make_learner(learner_name, self.config, **options)
             self._runs[key] = learn(self.kb, self.stream, learner,
                                     test_size=self.config.test_size,
                                     progress=self.bar.advance if self.bar else None)
@@ -86,27 +86,24 @@ class Context:
 
 def learner_names(config: Config) -> list[str]:
     """The default learner first, then the others compared with it."""
-    from intent import habits
-    registry = getattr(habits, "LEARNERS", {"eq2": habits.Eq2Learner})
-    names = list(config.learners) if config.learners is not None else list(registry)
+    from intent.habits import LEARNERS
+    names = list(config.learners) if config.learners is not None else list(LEARNERS)
     for name in names:
-        if name not in registry:
-            raise IntentError(f"learner {name!r}: known learners are {', '.join(registry)}")
-    if DEFAULT_LEARNER in names:
-        names.remove(DEFAULT_LEARNER)
-    return [DEFAULT_LEARNER, *names]
+        if name not in LEARNERS:
+            raise IntentError(f"learner {name!r}: known learners are {', '.join(LEARNERS)}")
+    return [DEFAULT_LEARNER, *[n for n in names if n != DEFAULT_LEARNER]]
 
 
 def make_learner(name: str, config: Config, **options):
-    """A fresh learner: Eq. 2 with the run's α, weight order and the paper's initial 0.1."""
-    from intent import habits
+    """A fresh learner; Eq. 2 gets the run's α and weight order and the paper's initial 0.1.
+
+    Other learners are built with their own defaults (``intent.habits``) unless ``options``
+    say otherwise.
+    """
+    from intent.habits import make_learner as make
     if name == DEFAULT_LEARNER:
-        return habits.Eq2Learner(alpha=options.get("alpha", config.alpha), initial=0.1,
-                                 order=options.get("order", config.order))
-    registry = getattr(habits, "LEARNERS", {})
-    if name not in registry:
-        raise IntentError(f"learner {name!r}: known learners are {', '.join(registry)}")
-    return registry[name](**options)
+        options = {"alpha": config.alpha, "initial": 0.1, "order": config.order, **options}
+    return make(name, **options)
 
 
 # -- the stream ---------------------------------------------------------------------------
@@ -169,28 +166,52 @@ def habits_experiment(ctx: Context) -> dict:
             "order": ctx.config.order, "subjects": [r.name for r in runs], "groups": groups}
 
 
+def learning_variants(ctx: Context) -> list[tuple[str, Method, list[SubjectRun]]]:
+    """(name, method, learned runs) of E2 and E3 with each learner; Eq. 2 is plain E2/E3.
+
+    The other weight order of Eq. 2 (SPEC §5: "report both") is ``E2[eq2-oldest-first]``
+    (or ``[eq2-recent-first]``), the other learners ``E2[<name>]``.
+    """
+    cfg = ctx.config
+    out = [(m.name, m, ctx.runs()) for m in (TaskOnly(), Fused())]
+    extra = [(f"eq2-{other}", DEFAULT_LEARNER, {"order": other})
+             for other in ("recent-first", "oldest-first") if other != cfg.order]
+    extra += [(name, name, {}) for name in learner_names(cfg)[1:]]
+    for label, name, options in extra:
+        runs = ctx.runs(name, **options)
+        out += [(f"{m.name}[{label}]", m, runs) for m in (TaskOnly(), Fused())]
+    return out
+
+
 def timesteps_experiment(ctx: Context) -> dict:
-    """Fig. 9: test interactions after 5, 15, 50 training steps (E2, and E3 beside it)."""
+    """Fig. 9: test interactions after 5, 15, 50 training steps (E2, E3, every learner).
+
+    ``all`` pools the single objects and the groups.
+    """
     ctx.label("timesteps")
     cfg = ctx.config
-    methods = {m.name: m for m in (TaskOnly(), Fused())}
-    methods.update({k: v for k, v in standard_methods().items()
-                    if k in ("frequency", "oracle")})
-    runs = ctx.runs()
-    per_subject = []
-    for run in runs:
-        entry = {"subject": run.name}
-        for kind, groups in _kinds(run):
-            entry[kind] = {
-                name: {str(step): summary(v for g in groups for v in evaluate(
-                    method, ctx.kb, g, step, rounds=cfg.rounds, seed=cfg.seed))
-                    for step in cfg.steps}
-                for name, method in methods.items()}
-        per_subject.append(entry)
+    base = ctx.runs()
+    variants = learning_variants(ctx)
+    variants += [(name, method, base) for name, method in standard_methods().items()
+                 if name in ("frequency", "oracle")]
+    per_subject = [{"subject": run.name, "single": {}, "multi": {}, "all": {}}
+                   for run in base]
+    for name, method, runs in variants:
+        for k, run in enumerate(runs):
+            entry = per_subject[k]
+            pooled = {str(step): [] for step in cfg.steps}
+            for kind, groups in _kinds(run):
+                entry[kind][name] = {}
+                for step in cfg.steps:
+                    values = [v for g in groups for v in evaluate(
+                        method, ctx.kb, g, step, rounds=cfg.rounds, seed=cfg.seed)]
+                    entry[kind][name][str(step)] = summary(values)
+                    pooled[str(step)].extend(values)
+            entry["all"][name] = {s: summary(v) for s, v in pooled.items()}
     first = per_subject[0]
     return {"experiment": "timesteps", "steps": list(cfg.steps), "rounds": cfg.rounds,
             "subject": first["subject"], "single": first["single"], "multi": first["multi"],
-            "per_subject": per_subject}
+            "all": first["all"], "per_subject": per_subject}
 
 
 def lr_experiment(ctx: Context) -> dict:
@@ -229,30 +250,24 @@ def lr_experiment(ctx: Context) -> dict:
 
 
 def ablation_experiment(ctx: Context) -> dict:
-    """Table 12, Figs. 11-13: every method after full training; better learners beside."""
+    """Table 12, Figs. 11-13: every method after full training; better learners beside.
+
+    Each method's entry holds the test interactions pooled over the stream (``mean``,
+    ``std``, ``n``), ``per_group``, ``per_subject``, and ``training``: the interactions of
+    the training records themselves, each predicted before it was learned — what the user
+    lived through while the system learned, habit switches included.
+    """
     ctx.label("ablation")
     cfg = ctx.config
-    methods = standard_methods()
-    learners = learner_names(cfg)
-    variants: list[tuple[str, Method, list[SubjectRun]]] = []
-    base_runs = ctx.runs()
-    for name, method in methods.items():
-        variants.append((name, method, base_runs))
-    extra = [(f"eq2-{other}", {"order": other}) for other in ("recent-first", "oldest-first")
-             if other != cfg.order]
-    for learner in learners[1:]:
-        extra.append((learner, {}))
-    for label, options in extra:
-        name = DEFAULT_LEARNER if label.startswith("eq2-") else label
-        runs = ctx.runs(name, **options)
-        for method in (TaskOnly(), Fused()):
-            variants.append((f"{method.name}[{label}]", method, runs))
-
-    result: dict = {"single": {}, "multi": {}}
-    oracle_sources = ", ".join(sorted({g.truth_source for r in base_runs
+    base = ctx.runs()
+    variants = [(name, method, base) for name, method in standard_methods().items()]
+    variants += [v for v in learning_variants(ctx) if "[" in v[0]]
+    oracle_sources = ", ".join(sorted({g.truth_source for r in base
                                        for g in r.groups.values()}))
+    result: dict = {"single": {}, "multi": {}}
     for name, method, runs in variants:
         pooled = {"single": [], "multi": []}
+        training = {"single": [], "multi": []}
         per_group: dict[str, dict] = {"single": {}, "multi": {}}
         per_subject: dict[str, dict] = {"single": {}, "multi": {}}
         for run in runs:
@@ -262,12 +277,15 @@ def ablation_experiment(ctx: Context) -> dict:
                     values = evaluate(method, ctx.kb, g, rounds=cfg.rounds, seed=cfg.seed)
                     per_group[kind].setdefault(format_group(g.group), []).extend(values)
                     subject_values.extend(values)
+                    training[kind].extend(training_interactions(method, ctx.kb, g,
+                                                                seed=cfg.seed))
                 pooled[kind].extend(subject_values)
                 per_subject[kind][run.name] = summary(subject_values)
         for kind in ("single", "multi"):
             entry = summary(pooled[kind])
             entry["per_group"] = {gname: summary(v) for gname, v in per_group[kind].items()}
             entry["per_subject"] = per_subject[kind]
+            entry["training"] = summary(training[kind])
             if name == "oracle":
                 entry["source"] = oracle_sources
             result[kind][name] = entry

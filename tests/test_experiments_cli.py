@@ -1,0 +1,114 @@
+"""``intent experiment``: a hand-written records file runs unchanged; the full run's claims."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+DATA = Path(__file__).parent / "data"
+METHODS = ("E1", "E2", "E3", "oracle")
+
+
+def intent(*args, timeout=300):
+    return subprocess.run([sys.executable, "-m", "intent", *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_handmade_records_run_through_the_ablation(tmp_path):
+    out = intent("experiment", "ablation", "--records", DATA / "handmade_subject.csv",
+                 "--json", "--out", tmp_path, "--no-progress")
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert set(result) == {"single", "multi"}          # SPEC §8's shape
+    for kind in ("single", "multi"):
+        for m in METHODS:
+            entry = result[kind][m]
+            assert isinstance(entry["mean"], float) and isinstance(entry["std"], float)
+            assert entry["mean"] >= 1.0
+        assert result[kind]["oracle"]["source"] == "test records"
+    # 4 single-object groups and 2 pairs, 10 test records each, 5 rounds
+    assert result["single"]["E1"]["n"] == 4 * 10 * 5
+    assert result["multi"]["E1"]["n"] == 2 * 10 * 5
+    for png in ("fig11_action_intent.png", "fig12_action_sequence.png", "fig13_ablation.png"):
+        assert (tmp_path / png).stat().st_size > 1000
+    assert json.loads((tmp_path / "ablation.json").read_text()) == result
+
+
+def test_records_given_twice_is_habit_switching(tmp_path):
+    path = DATA / "handmade_subject.csv"
+    out = intent("experiment", "habits", "--records", path, "--records", path, "--json",
+                 "--out", tmp_path, "--no-progress")
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert result["subjects"] == ["handmade_subject", "handmade_subject#2"]
+    knife = result["groups"]["knife"]
+    assert knife["boundaries"] == [2]                   # 2 training records per file
+    assert len(knife["p"]["use"]) == 5                  # initial + 2 + 2
+    assert (tmp_path / "fig7_habits_single.png").exists()
+
+
+def test_bad_records_fail_with_file_and_line(tmp_path):
+    out = intent("experiment", "ablation", "--records", DATA / "bad_task.csv",
+                 "--test-size", "1", "--out", tmp_path)
+    assert out.returncode == 2
+    assert out.stderr.count("\n") == 1
+    assert "bad_task.csv:3: task 'pourOut' is not a task of knife" in out.stderr
+    out = intent("experiment", "ablation", "--records", DATA / "bad_step.csv", "--out",
+                 tmp_path)
+    assert out.returncode == 2 and "bad_step.csv:3: step 'two'" in out.stderr
+    out = intent("experiment", "ablation", "--records", DATA / "tiny_knife.csv", "--out",
+                 tmp_path)
+    assert out.returncode == 2 and "needs more than the 10 test records" in out.stderr
+
+
+@pytest.fixture(scope="module")
+def full_run(tmp_path_factory):
+    """The committed setting: three simulated subjects, 110 records per group, seed 0."""
+    out_dir = tmp_path_factory.mktemp("all")
+    out = intent("experiment", "all", "--json", "--out", out_dir)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout), out_dir
+
+
+def test_full_run_shows_the_issue_claims(full_run):
+    result, _ = full_run
+    ab = result["ablation"]
+    for kind in ("single", "multi"):
+        e1, e2, e3, oracle = (ab[kind][m]["mean"] for m in METHODS)
+        assert e3 <= 1.10 * e2, kind
+        assert e3 < e1, kind
+        assert e2 <= 1.15 * oracle, kind
+        assert ab[kind]["oracle"]["source"] == "generator"
+        assert ab[kind]["random"]["mean"] > e2          # learning beats a random order
+    ts = result["timesteps"]
+    assert ts["all"]["E2"]["50"]["mean"] < ts["all"]["E2"]["5"]["mean"]
+    assert ts["single"]["E2"]["50"]["mean"] < ts["single"]["E2"]["5"]["mean"]
+
+
+def test_full_run_writes_every_figure_and_the_report(full_run):
+    result, out_dir = full_run
+    for name in ("fig7_habits_single", "fig8_habits_multi", "fig9_timesteps", "fig10_lr",
+                 "fig11_action_intent", "fig12_action_sequence", "fig13_ablation",
+                 "fig14_learners"):
+        assert (out_dir / f"{name}.png").stat().st_size > 1000, name
+    for part in ("habits", "timesteps", "lr", "ablation"):
+        assert json.loads((out_dir / f"{part}.json").read_text()) == result[part]
+    report = (out_dir / "report.md").read_text()
+    assert "3.225" in report and "| E3 |" in report    # the paper's numbers beside ours
+    # the generated subjects are written out and read back as records files
+    assert sorted(p.name for p in (out_dir / "subjects").iterdir()) == [
+        "subject1.csv", "subject2.csv", "subject3.csv"]
+
+
+def test_lr_sweep_follows_the_learning_rate(full_run):
+    lr = full_run[0]["lr"]
+    assert lr["group"] == "knife" and lr["task"] == "use"
+    end1, end2 = lr["boundaries"]                       # subject 1 ends, subject 2 ends
+    # after 5 steps of subject 1 (who mostly cuts), a larger α has moved p(use) further
+    early = [lr["p"][str(a)][5] for a in lr["alphas"]]
+    assert early[0] < early[2] < early[-1]
+    # and the switch to subject 2 (who rarely cuts) lowers p(use) for every α
+    for a in lr["alphas"]:
+        p = lr["p"][str(a)]
+        assert p[end2] < p[end1]

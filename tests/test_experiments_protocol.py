@@ -1,0 +1,156 @@
+"""The SPEC §6.2 protocol on tiny hand-made record files, with counts worked out by hand.
+
+``tests/data/tiny_knife.csv`` (test size 2) is four training records of the knife —
+use, use, pass, use — then the test records grasp and use.
+
+Eq. 2 by hand (α = 0.1, initial 0.1, w_i = 1/(i+1) with i = 1 the most recent feedback):
+
+=====  ==========  =========================================================  ========
+step   accepted    p(use)                                                     p(pass)
+=====  ==========  =========================================================  ========
+1      use         0.9·0.1 + 0.1·1 = 0.19                                     0.09
+2      use         0.9·0.19 + 0.1·1 = 0.271                                   0.081
+3      pass        0.9·0.271 + 0.1·(1/3+1/4)/(13/12) = 0.297746               0.119054
+4      use         0.9·0.297746 + 0.1·(1/2+1/4+1/5)/(77/60) = 0.342      0.133122
+=====  ==========  =========================================================  ========
+
+grasp, place and push were never accepted: 0.1·0.9⁴ = 0.06561 each.
+
+The OA numbers used below are the stock rule base's (``logic/oa.pl``): grasp holdingPart
+0.95, push holdingPart 0.3, cutWith cuttingPart 0.95, grasp cuttingPart 0.3, push
+cuttingPart 0.1; every fusion rule's interval is [0.8, 1], so E3 orders like
+Bel = 0.8 · p(task) · Π p(action) (parts and object at confidence 1).
+"""
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from intent.errors import IntentError
+from intent.experiments.methods import (ActionOnly, Frequency, Fused, Oracle, RandomOrder,
+                                        TaskOnly)
+from intent.experiments.protocol import SubjectData, evaluate, learn
+from intent.experiments.records import read_records
+
+DATA = Path(__file__).parent / "data"
+KNIFE = ("knife",)
+
+
+@pytest.fixture(scope="module")
+def kb():
+    from intent.experiments.knowledge import KnowledgeBase
+    return KnowledgeBase()
+
+
+def eq2(order="recent-first"):
+    from intent.habits import Eq2Learner
+    return Eq2Learner(alpha=0.1, initial=0.1, order=order)
+
+
+@pytest.fixture(scope="module")
+def tiny(kb):
+    stream = [SubjectData("tiny", read_records(DATA / "tiny_knife.csv"))]
+    return learn(kb, stream, eq2(), test_size=2)[0].groups[KNIFE]
+
+
+def counts(method, kb, run, step=None, rounds=60):
+    """The set of counts each test record got over many rounds, record by record."""
+    values = evaluate(method, kb, run, step, rounds=rounds, seed=3)
+    n = len(run.test)
+    return [set(values[k::n]) for k in range(n)]
+
+
+def test_learned_states_follow_eq2_by_hand(tiny):
+    assert [r.task for r in tiny.train] == ["use", "use", "pass", "use"]
+    assert [r.task for r in tiny.test] == ["grasp", "use"]
+    assert len(tiny.states) == 5
+    assert set(tiny.states[0].habits.values()) == {0.1}          # the paper's initial p
+    p = tiny.states[4].habits
+    assert p["use"] == pytest.approx(0.342, abs=1e-4)
+    assert p["pass"] == pytest.approx(0.133122, abs=1e-5)
+    for task in ("grasp", "place", "push"):
+        assert p[task] == pytest.approx(0.06561)
+    assert tiny.states[4].counts == {"use": 3, "pass": 1}
+    assert tiny.states[4].feedbacks == 4
+
+
+def test_e2_counts_after_training(kb, tiny):
+    # use first, pass second, grasp/place/push tie at 0.06561: grasp is 3rd, 4th or 5th.
+    assert counts(TaskOnly(), kb, tiny) == [{3, 4, 5}, {1}]
+
+
+def test_e2_before_training_is_a_uniform_draw(kb, tiny):
+    # all five tasks at 0.1: every position 1..5 is possible for both records.
+    assert counts(TaskOnly(), kb, tiny, step=0) == [{1, 2, 3, 4, 5}] * 2
+
+
+def test_e2_after_one_step(kb, tiny):
+    # after "use": use 0.19, the other four tie at 0.09.
+    assert counts(TaskOnly(), kb, tiny, step=1) == [{2, 3, 4, 5}, {1}]
+
+
+def test_e3_counts_after_training(kb, tiny):
+    # Bel/0.8: use 0.342·0.95·0.95 = 0.309, grasp = place 0.06561·0.95 = 0.0623,
+    # pass 0.1331·0.3 = 0.0399, push 0.06561·0.3 = 0.0197: grasp is 2nd or 3rd.
+    assert counts(Fused(), kb, tiny) == [{2, 3}, {1}]
+
+
+def test_e1_counts(kb, tiny):
+    # grasp holdingPart 0.95 ties with cutWith cuttingPart 0.95; both targets are 1st or 2nd.
+    assert counts(ActionOnly(), kb, tiny) == [{1, 2}, {1, 2}]
+    know = kb.group(KNIFE)
+    scores = ActionOnly().scores(know, tiny.states[0])
+    assert scores[(("placeOn", "knife", "holdingPart"),)] == 0.0    # an E1 target OA lacks
+    assert len(scores) == 6
+
+
+def test_frequency_oracle_random(kb, tiny):
+    # counts use 3, pass 1, grasp/place/push 0.
+    assert counts(Frequency(), kb, tiny) == [{3, 4, 5}, {1}]
+    # no generator: the oracle knows the test records' own frequencies (grasp ½, use ½).
+    assert tiny.truth_source == "test records"
+    assert counts(Oracle(), kb, tiny) == [{1, 2}, {1, 2}]
+    assert counts(RandomOrder(), kb, tiny) == [{1, 2, 3, 4, 5}] * 2
+
+
+def test_rounds_differ_only_in_tie_breaking(kb, tiny):
+    values = evaluate(Frequency(), kb, tiny, rounds=200, seed=0)
+    grasp = Counter(values[0::2])
+    assert set(grasp) == {3, 4, 5} and min(grasp.values()) > 40     # roughly uniform
+    assert evaluate(Frequency(), kb, tiny, rounds=5, seed=0) == \
+        evaluate(Frequency(), kb, tiny, rounds=5, seed=0)
+
+
+def test_habit_switching_carries_the_learner_over(kb):
+    recs = read_records(DATA / "tiny_knife.csv")
+    runs = learn(kb, [SubjectData("a", recs), SubjectData("b", recs)], eq2(), test_size=2)
+    first, second = runs[0].groups[KNIFE], runs[1].groups[KNIFE]
+    assert second.states[0].habits == first.states[-1].habits
+    assert second.states[-1].counts == {"use": 6, "pass": 2}
+    assert second.states[-1].habits["use"] > first.states[-1].habits["use"]
+
+
+def test_interleaved_groups_are_learned_in_step_order(kb):
+    recs = read_records(DATA / "handmade_subject.csv")
+    run = learn(kb, [SubjectData("hand", recs)], eq2(), test_size=10)[0]
+    assert set(run.groups) == {("chair",), ("mug",), ("knife",), ("remote",),
+                               ("knife", "table"), ("bottle", "mug")}
+    for g in run.groups.values():
+        assert len(g.train) == 2 and len(g.test) == 10 and len(g.states) == 3
+    knife = run.groups[KNIFE]
+    assert [r.task for r in knife.train] == ["use", "use"]
+    assert knife.states[2].habits["use"] == pytest.approx(0.271)
+
+
+def test_a_task_the_group_lacks_names_file_and_line(kb):
+    stream = [SubjectData("bad", read_records(DATA / "bad_task.csv"))]
+    with pytest.raises(IntentError, match=r"bad_task.csv:3: task 'pourOut' is not a task "
+                                          r"of knife"):
+        learn(kb, stream, eq2(), test_size=1)
+
+
+def test_an_unknown_object_names_file_and_line(kb, tmp_path):
+    path = tmp_path / "r.csv"
+    path.write_text("step,objects,task\n1,knife,use\n2,spatula,use\n3,knife,use\n")
+    with pytest.raises(IntentError, match=r"r.csv:3: objects spatula"):
+        learn(kb, [SubjectData("r", read_records(path))], eq2(), test_size=1)
