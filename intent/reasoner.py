@@ -185,8 +185,9 @@ class Reasoner:
 
         One time-step of the habit learner for the focus group (accepted task 1, every other
         task of the group 0), then the profile is saved.  Returns a report:
-        ``{"group", "task", "before", "after", "saved"}`` (probabilities of the group's tasks
-        before and after; ``saved`` is the profile path or None).
+        ``{"group", "task", "priors", "before", "after", "saved"}`` (the group's class priors,
+        its learned probabilities before (empty if none) and after; ``saved`` is the profile
+        path or None).
         """
         scene = self.scene(scene)
         group = tuple(scene.group)
@@ -206,8 +207,8 @@ class Reasoner:
         else:
             after = dict(self.learner.update(group, priors, task))
             saved = None
-        return {"group": list(group), "task": task, "before": before, "after": after,
-                "saved": saved}
+        return {"group": list(group), "task": task, "priors": priors, "before": before,
+                "after": after, "saved": saved}
 
     # -- export ---------------------------------------------------------------------------
 

@@ -119,9 +119,10 @@ def describe_learning(report: dict) -> list[str]:
     group = "+".join(report["group"])
     lines = [f"learned: {report['task']} on {group}"]
     before, after = report.get("before", {}), report["after"]
+    priors = report.get("priors", {})
     for task in after:
         b = before.get(task)
-        old = f"{b:.3f}" if b is not None else "prior"
+        old = f"{b:.3f}" if b is not None else f"(prior {priors.get(task, float('nan')):.3f})"
         lines.append(f"  p({task} | {group}) {old} -> {after[task]:.3f}")
     if report.get("saved"):
         lines.append(f"saved profile {report['saved']}")

@@ -35,9 +35,10 @@ from intent import ds
 from intent.errors import IntentError
 
 #: Below this μ of the best candidate the system says it is unsure (see docs/reasoning.md).
-#: With β_R = 1, μ = 1 − H2(1 / (2 − Bel)); μ = 0.05 is reached at Bel ≈ 0.39, i.e. when
-#: the evidence for the best sequence is weaker than "roughly two chances in five".
-UNSURE_MU = 0.05
+#: With β_R = 1, μ = 1 − H2(1 / (2 − Bel)); μ = 0.01 is reached at Bel ≈ 0.21: the best
+#: sequence has less than about a quarter of the support a certain one gets from a [0.8, 1]
+#: rule (e.g. a task of p ≈ 0.3 on perfectly detected parts).
+UNSURE_MU = 0.01
 
 #: Ties: signed μ values equal to this many decimals are one tie (float noise is no evidence).
 _TIE_DECIMALS = 12
