@@ -252,6 +252,7 @@ class Eq2Learner(Learner):
             raise IntentError(f"eq2 order must be one of {self.ORDERS}, got {order!r}")
         self.order = order
         self._p: dict[Group, dict[str, float]] = {}
+        self._weight_sums = [0.0]
 
     def options(self) -> dict:
         return {"alpha": self.alpha, "initial": self.initial, "order": self.order}
@@ -259,13 +260,23 @@ class Eq2Learner(Learner):
     def weighted_feedback(self, history: Iterable[int]) -> float:
         """Σ w_i F_i / Σ w_i with w_i = 1/(i+1), i = 1 at the end :attr:`order` names."""
         h = list(history)
-        if not h:
+        n = len(h)
+        if n == 0:
             return 0.0
+        # Only the ones contribute to the numerator: with one accepted task per time-step
+        # the whole group costs O(n) per step, not O(n · tasks).
         if self.order == "recent-first":
-            h.reverse()
-        num = math.fsum(f / (i + 1) for i, f in enumerate(h, start=1) if f)
-        den = math.fsum(1.0 / (i + 1) for i in range(1, len(h) + 1))
-        return num / den
+            num = math.fsum(1.0 / (n - j + 1) for j, f in enumerate(h) if f)  # i = n - j
+        else:
+            num = math.fsum(1.0 / (j + 2) for j, f in enumerate(h) if f)      # i = j + 1
+        return num / self._weight_sum(n)
+
+    def _weight_sum(self, n: int) -> float:
+        # Σ_{i=1..n} 1/(i+1), cached as the histories grow
+        sums = self._weight_sums
+        while len(sums) <= n:
+            sums.append(sums[-1] + 1.0 / (len(sums) + 1))
+        return sums[n]
 
     def _learn(self, group, priors, accepted):
         learned = self._p.setdefault(group, {})
