@@ -131,3 +131,39 @@ def test_parser_reads_targets():
         ("grasp", "knife", "holdingPart", None), ("placeOn", "knife", None, ("default", None))]
     assert parse_steps("insertInTo → containingPart(mug)", ("bottle", "mug")) == [
         ("insertInTo", "bottle", None, ("mug", "containingPart"))]
+
+
+# SPEC §2 classes and SPEC §3's two-object row, spelt out here so that the rule base is
+# checked against the SPEC rather than against itself. "graspable": what SPEC §3 lets the
+# robot grasp on its own (every object with the task grasp).
+FURNITURE = {"chair", "table"}
+OPEN_CONTAINER = {"cup", "bowl", "mug"}
+CONTAINER = OPEN_CONTAINER | {"bottle", "can"}
+TOOL = {"knife", "scoop", "toothbrush", "hammer"}
+GRASPABLE = {o for objs, tasks in SINGLE_TASKS.items() if "grasp" in tasks for o in objs}
+ALL_OBJECTS = sorted(o for objs in SINGLE_TASKS for o in objs)
+
+
+def pair_tasks(o1, o2):
+    tasks = set()
+    if o1 in TOOL and o2 in FURNITURE | CONTAINER:
+        tasks.add("use")
+    if o1 in GRASPABLE and o2 in FURNITURE:
+        tasks.add("place")
+    if o1 in CONTAINER and o2 in CONTAINER:
+        tasks |= {"pourOut", "pourIn"}
+    if o1 in GRASPABLE and o2 in OPEN_CONTAINER:
+        tasks.add("insertIn")
+    return tasks
+
+
+PAIRS = [(a, b) for a in ALL_OBJECTS for b in ALL_OBJECTS if a != b]
+
+
+def test_every_ordered_pair_has_one_candidate_per_derivable_task(reasoner):
+    wrong = {}
+    for pair in PAIRS:
+        tasks = sorted(c["task"] for c in reasoner.rank(scene_of(pair)))
+        if tasks != sorted(pair_tasks(*pair)):
+            wrong["+".join(pair)] = (tasks, sorted(pair_tasks(*pair)))
+    assert not wrong, wrong
