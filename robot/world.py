@@ -50,17 +50,23 @@ FINGER_BODIES = tuple((f"{ARM_PREFIX}hand_b_finger_{i}", f"{ARM_PREFIX}hand_b_fi
 GRIP_SITE = f"{ARM_PREFIX}hand_gripsite"
 PINCH_SITE = f"{ARM_PREFIX}hand_pinchsite"
 HAND_BODY = f"{ARM_PREFIX}hand_hand"
+# Tool centre point: on the hand's axis at the fingertips' reach (hand frame z = −0.175 m,
+# between the open tips at −0.17 and the half-closed tips at −0.20), oriented like the hand.
+TCP_SITE = f"{ARM_PREFIX}hand_tcp"
+TCP_OFFSET = (0.0, 0.0, -0.175)
 FINGER_OPEN, FINGER_CLOSED = 0.15, 1.35     # the hand file's finger joint range (rad)
 
 # Joint set-point gains and force limits. The Jaco 2's large joints give ~30 N·m, the small
-# ones ~7 N·m (Kinova spec sheet, rounded down); fingers a few N at the tip.
-ARM_KP = (300.0, 300.0, 300.0, 80.0, 80.0, 80.0)
+# ones ~7 N·m (Kinova spec sheet, rounded down); fingers 2 N·m at the knuckle
+# (about 20 N at the tip, below the real hand's ~25 N).
+ARM_KP = (400.0, 400.0, 400.0, 150.0, 150.0, 150.0)
 ARM_FORCE = (30.0, 30.0, 30.0, 7.0, 7.0, 7.0)
-ARM_DAMPING = (20.0, 20.0, 20.0, 4.0, 4.0, 4.0)
+ARM_DAMPING = (80.0, 80.0, 80.0, 35.0, 35.0, 35.0)   # ~critical: kv = 2·sqrt(kp·armature)
 FINGER_KP = 5.0
-FINGER_FORCE = 1.2
-# Home: elbow up, hand pointing down over the table, clear of every placement region.
-HOME_QPOS = (math.pi, 3.5, 1.2, 4.2, 1.4, math.pi)
+FINGER_FORCE = 2.0
+# Home: elbow up, hand pointing down at TCP (0.18, 0.18, 1.0) m, off to the side away from
+# the user so that the user's view of the table stays clear (solved once with robot.control).
+HOME_QPOS = (2.678, 3.179, 0.989, 3.443, -1.113, 2.980)
 
 # Contact model for objects, fingers and the table: elliptic cones with torsional friction
 # (condim 4) so a three-finger friction grasp holds without any weld.
@@ -223,8 +229,10 @@ def _set_physics(spec: mujoco.MjSpec) -> None:
 
 
 def _add_scenery(spec: mujoco.MjSpec, shadows: bool) -> None:
+    # Floor friction 0.5 (tiles): a chair slides when the arm pushes it.
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE,
-                            size=[3, 3, 0.05], rgba=[0.55, 0.6, 0.65, 1])
+                            size=[3, 3, 0.05], rgba=[0.55, 0.6, 0.65, 1],
+                            friction=[0.5, 0.005, 0.0001])
     for pos, direction in (((0.3, -0.6, 2.2), (0.0, 0.3, -1.0)),
                            ((0.8, 0.8, 2.0), (-0.3, -0.3, -1.0))):
         spec.worldbody.add_light(pos=list(pos), dir=list(direction), castshadow=shadows,
@@ -296,6 +304,7 @@ def _attach_jaco(spec: mujoco.MjSpec) -> None:
     base.attach_body(arm.body("b_base"), ARM_PREFIX, "")
     # The arm's own contact excludes (base/shoulder, hand/fingers) come along with the
     # attachment under the prefixes.
+    spec.body(HAND_BODY).add_site(name=TCP_SITE, pos=list(TCP_OFFSET), group=4)
     robot_bodies = [b for b in spec.bodies if b.name.startswith(ARM_PREFIX)]
     for body in robot_bodies:
         body.gravcomp = 1.0

@@ -11,12 +11,12 @@
   <worldbody>
     <body name="chair" quat="0.70710678 0 0 -0.70710678">
       <freejoint name="chair/free"/>
-      <geom name="chair/supportingPart" type="box" size="0.17 0.17 0.015" pos="0 0 0.435" mass="1.0" rgba="0.5 0.3 0.15 1"/>
-      <geom name="chair/leg1" type="box" size="0.015 0.015 0.21" pos="0.15 0.15 0.21" mass="0.2" rgba="0.4 0.25 0.12 1"/>
-      <geom name="chair/leg2" type="box" size="0.015 0.015 0.21" pos="-0.15 0.15 0.21" mass="0.2" rgba="0.4 0.25 0.12 1"/>
-      <geom name="chair/leg3" type="box" size="0.015 0.015 0.21" pos="0.15 -0.15 0.21" mass="0.2" rgba="0.4 0.25 0.12 1"/>
-      <geom name="chair/leg4" type="box" size="0.015 0.015 0.21" pos="-0.15 -0.15 0.21" mass="0.2" rgba="0.4 0.25 0.12 1"/>
-      <geom name="chair/back" type="box" size="0.015 0.17 0.16" pos="-0.155 0 0.61" mass="0.4" rgba="0.5 0.3 0.15 1"/>
+      <geom name="chair/supportingPart" type="box" size="0.17 0.17 0.015" pos="0 0 0.435" mass="0.8" rgba="0.5 0.3 0.15 1"/>
+      <geom name="chair/leg1" type="box" size="0.015 0.015 0.21" pos="0.15 0.15 0.21" mass="0.1" rgba="0.4 0.25 0.12 1"/>
+      <geom name="chair/leg2" type="box" size="0.015 0.015 0.21" pos="-0.15 0.15 0.21" mass="0.1" rgba="0.4 0.25 0.12 1"/>
+      <geom name="chair/leg3" type="box" size="0.015 0.015 0.21" pos="0.15 -0.15 0.21" mass="0.1" rgba="0.4 0.25 0.12 1"/>
+      <geom name="chair/leg4" type="box" size="0.015 0.015 0.21" pos="-0.15 -0.15 0.21" mass="0.1" rgba="0.4 0.25 0.12 1"/>
+      <geom name="chair/back" type="box" size="0.015 0.17 0.16" pos="-0.155 0 0.61" mass="0.3" rgba="0.5 0.3 0.15 1"/>
     </body>
   </worldbody>
 </mujoco>

@@ -1,0 +1,602 @@
+"""The atomic actions the Jaco can carry out, each with a success check read from the physics.
+
+Every primitive returns a :class:`Result` — ``success`` and a ``reason`` that names what was
+checked — and never pretends: an unreachable target is reported before the arm moves, a
+grasp that closes on another part of the object than the named one is released and
+reported, a missing check is a failure. The checks (SPEC §10):
+
+* ``grasp(obj, part)`` — a friction grasp (no welds, no attachment): at least two of the
+  three fingers touch the named part's geoms, the object rises by ≥ 90 % of the commanded
+  lift, and slips < 5 mm relative to the hand over a 1 s hold;
+* ``place_on(dest)`` — the released object rests on the destination part's geoms (contact
+  between them) and moves < 5 mm over 1 s; the destination ``None`` is the robot's own free
+  place on the table (SPEC §4's ``default``);
+* ``push(obj, part)`` — the hand's first contact with the object is on the named part; the
+  object moves ≥ 80 % of the commanded distance along the push, < 3 cm sideways, and tilts
+  < 10°;
+* ``press(obj, part)`` — the hand touches the button part, its slide joint travels ≥ 75 %
+  of its range, and it springs back to < 25 % after release;
+* ``hand_over()`` — the held object reaches the hand-over pose in front of the user, still
+  held by ≥ 2 fingers on the grasped part, with the rest of the object (a knife's handle,
+  when it was grasped by the blade) turned towards the user.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from robot import control as C
+from robot import parts as P
+from robot import world as W
+
+LIFT = 0.10                # m commanded lift of a grasp
+LIFT_FRACTION = 0.9
+SLIP_LIMIT = 0.005         # m over the hold
+HOLD_TIME = 1.0            # s
+PUSH_DISTANCE = 0.08       # m commanded push
+PUSH_FRACTION = 0.8
+PUSH_SIDEWAYS = 0.03       # m
+PUSH_TILT = math.radians(10)
+PRESS_FRACTION = 0.75
+PRESS_RETURN = 0.25
+REST_LIMIT = 0.005         # m an object placed may still move over 1 s
+APPROACH = 0.12            # m above a target the hand comes from
+FINGER_REACH_BELOW = 0.027 # m the half-closed fingertips reach below the TCP
+TABLE_CLEARANCE = 0.003    # m left between fingertips and the table top
+PALM_ABOVE_TCP = 0.022     # m from the TCP up to the open knuckles' underside (keep above rims)
+HAND_HALF_LENGTH = 0.05    # m: fingers 2 and 3 reach ±0.045 m along the hand's x axis
+KNUCKLE_GAP = 0.044       # m between the open knuckles' inner faces
+HAND_OPENING = 0.085      # m: widest part the open fingertips go around (10.8 cm less margin)
+HAND_RADIUS = 0.05         # m: half-width of the closed fist, for pushes
+FREE_RADIUS = 0.11         # m kept free around the default place
+# The hand-over pose: in front of the user (who sits at −y beside the arm's base), at chest
+# height, within easy reach of their hand.
+HANDOVER_POS = np.array([0.20, -0.30, 0.98])
+USER_POS = np.array([-0.30, -0.45])
+
+
+@dataclass
+class Result:
+    action: str
+    success: bool
+    reason: str
+    details: dict = field(default_factory=dict)
+
+    def as_dict(self) -> dict:
+        return {"action": self.action, "success": self.success, "reason": self.reason}
+
+
+class Primitives:
+    """The atomic actions of one arm in one world; remembers what the hand holds."""
+
+    def __init__(self, arm: C.Arm):
+        self.arm = arm
+        self.world = arm.world
+        self.model, self.data = arm.model, arm.data
+        self.held: tuple[str, str] | None = None
+        top = self.model.geom("table/supportingPart")
+        self._table_geom = top.id
+
+    # --- geometry helpers ------------------------------------------------------------------
+    def _geometry(self, obj: str, part: str) -> P.PartGeometry:
+        geoms = self.world.part_geoms(obj, part)
+        rest = [g for g in self._object_geoms(obj) if g not in geoms]
+        return P.part_geometry(self.model, self.data, geoms, rest)
+
+    def _object_geoms(self, obj: str) -> tuple[int, ...]:
+        if obj in self.world.parts:
+            return self.world.part_geoms(obj)
+        body = self.world.object_body(obj)
+        return tuple(g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == body)
+
+    def _body_geoms(self, obj: str) -> tuple[int, ...]:
+        """Every geom of the object's body tree (buttons included)."""
+        root = self.world.object_body(obj)
+        bodies = {b for b in range(self.model.nbody) if self._under(b, root)}
+        return tuple(g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] in bodies)
+
+    def _under(self, body: int, root: int) -> bool:
+        while body > 0:
+            if body == root:
+                return True
+            body = self.model.body_parentid[body]
+        return False
+
+    def _touching(self, geoms_a, geoms_b) -> bool:
+        a, b = frozenset(geoms_a), frozenset(geoms_b)
+        for c in self.data.contact[: self.data.ncon]:
+            if (c.geom1 in a and c.geom2 in b) or (c.geom2 in a and c.geom1 in b):
+                return True
+        return False
+
+    def _hand_contacts(self) -> set[int]:
+        """Non-robot geoms the robot touches now."""
+        robot = self.arm.robot_geoms
+        out = set()
+        for c in self.data.contact[: self.data.ncon]:
+            if c.geom1 in robot and c.geom2 not in robot:
+                out.add(int(c.geom2))
+            elif c.geom2 in robot and c.geom1 not in robot:
+                out.add(int(c.geom1))
+        return out
+
+    def _object_pose(self, obj: str) -> tuple[np.ndarray, np.ndarray]:
+        body = self.world.object_body(obj)
+        return self.data.xpos[body].copy(), self.data.xmat[body].reshape(3, 3).copy()
+
+    def _label_names(self, geoms) -> str:
+        names = sorted({f"{p}({o})" if p else o
+                        for o, p in (self.world.geom_label(g) or ("?", None) for g in geoms)})
+        return ", ".join(names) or "nothing"
+
+    def _plan(self, poses, what: str):
+        """Reachability of every pose of a primitive before moving: the first unreachable
+        one as a reason, else None."""
+        for name, pos, rot in poses:
+            if self.arm.solve_ik(pos, rot) is None:
+                return (f"{what}: {name} unreachable at "
+                        f"({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f})")
+        return None
+
+    def _yaw_choices(self, axis):
+        """Both hand yaws that put the fingers across ``axis`` (the hand is symmetric enough
+        that either works); the one closer to the current wrist yaw first."""
+        rot_now = self.arm.tcp_pose()[1]
+        choices = [C.top_down(axis), C.top_down(-np.asarray(axis))]
+        choices.sort(key=lambda r: -float(np.dot(r[:, 0], rot_now[:, 0])))
+        return choices
+
+    def _retreat(self, height: float = APPROACH) -> None:
+        pos, rot = self.arm.tcp_pose()
+        self.arm.move_line(pos + [0, 0, height], rot, what="retreat")
+
+    # --- grasp -----------------------------------------------------------------------------
+    def grasp(self, obj: str, part: str, lift: float = LIFT) -> Result:
+        name = f"grasp {part}({obj})"
+        if self.held is not None:
+            return Result("grasp", False, f"{name}: the hand already holds {self.held[0]}")
+        geoms = self.world.part_geoms(obj, part)
+        geo = self._geometry(obj, part)
+        axis = geo.axis
+        lo, hi = geo.span(geo.across)
+        if geo.round and hi - lo > HAND_OPENING:
+            # Too wide to close the hand around (a bowl): pinch the rim nearest the arm,
+            # fingers closing across the wall.
+            inward = -geo.centre[:2] / np.linalg.norm(geo.centre[:2])
+            rim = geo.points[np.argmax((geo.points[:, :2] - geo.centre[:2]) @ inward)]
+            centre = np.array([rim[0], rim[1], geo.centre[2]]) - 0.004 * np.append(inward, 0)
+            axis = np.array([-inward[1], inward[0], 0.0])
+        else:
+            centre = self._grasp_centre(obj, part, geo)
+        table_z = self.world.table_top_z
+        # The open knuckles' inner faces are 0.023 m off the hand's axis: a part wider than
+        # that must stay below them, so its top sets the height; a narrow one is taken at
+        # its middle.
+        width = geo.span(geo.across)[1] - geo.span(geo.across)[0]
+        z = geo.top - PALM_ABOVE_TCP if width > KNUCKLE_GAP else min(geo.centre[2],
+                                                                     geo.top - PALM_ABOVE_TCP)
+        z = max(table_z + FINGER_REACH_BELOW + TABLE_CLEARANCE, z)
+        # A part low over another surface (a seat, a base plate) also keeps the tips clear.
+        z = max(z, geo.bottom + FINGER_REACH_BELOW - 0.01)
+        target = np.array([centre[0], centre[1], z])
+        plan = None
+        for rot in self._grasp_yaws(obj, part, axis, centre):
+            poses = [("pre-grasp", target + [0, 0, APPROACH], rot), ("grasp pose", target, rot),
+                     ("lift", target + [0, 0, lift], rot)]
+            plan = self._plan(poses, name)
+            if plan is None:
+                break
+        if plan is not None:
+            return Result("grasp", False, plan)
+
+        self.arm.open_hand(0.3)
+        motion = self.arm.move_to(target + [0, 0, APPROACH], rot, what="pre-grasp")
+        if not motion.ok:
+            return Result("grasp", False, f"{name}: {motion.reason}")
+        others = set(range(self.model.ngeom)) - set(self.arm.robot_geoms)
+        motion = self.arm.move_line(target, rot, speed=0.08,
+                                    guard=lambda: self.arm.hand_touches(others - set(geoms)),
+                                    what="grasp pose")
+        if not motion.ok:
+            self._retreat()
+            return Result("grasp", False, f"{name}: {motion.reason}")
+        if motion.stopped_by_guard:
+            touched = self._hand_contacts()
+            self._retreat()
+            return Result("grasp", False, f"{name}: the hand hit {self._label_names(touched)} "
+                                          f"on the way down")
+        self.arm.close_hand()
+        on_part = self.arm.fingers_touching(geoms)
+        if on_part < 2:
+            wrong = self._hand_contacts() - set(geoms)
+            self.arm.open_hand()
+            self._retreat()
+            extra = f" (touching {self._label_names(wrong)} instead)" if wrong else ""
+            return Result("grasp", False, f"{name}: only {on_part} finger(s) on {part}{extra}; "
+                                          f"released")
+        start, _ = self._object_pose(obj)
+        motion = self.arm.move_line(target + [0, 0, lift], rot, speed=0.08, what="lift")
+        risen = self._object_pose(obj)[0][2] - start[2]
+        rel0 = self._relative_to_hand(obj)
+        self.arm.wait(HOLD_TIME)
+        slip = float(np.linalg.norm(self._relative_to_hand(obj) - rel0))
+        on_part = self.arm.fingers_touching(geoms)
+        details = {"risen": risen, "slip": slip, "fingers_on_part": on_part}
+        if risen < LIFT_FRACTION * lift or slip >= SLIP_LIMIT or on_part < 2:
+            reason = (f"{name}: rose {risen * 100:.1f} cm of {lift * 100:.0f} cm, slipped "
+                      f"{slip * 1000:.1f} mm, {on_part} finger(s) on the part")
+            self._release_and_retreat()
+            return Result("grasp", False, reason, details)
+        self.held = (obj, part)
+        return Result("grasp", True, f"{name}: {on_part} fingers on {part}, rose "
+                                     f"{risen * 100:.1f} cm, slipped {slip * 1000:.1f} mm in "
+                                     f"{HOLD_TIME:.0f} s", details)
+
+    def _grasp_yaws(self, obj, part, axis, centre):
+        """The two yaws across ``axis``; first the one that puts fingers 2 and 3 (which
+        straddle ±0.031 m along the hand's x) on the side where the rest of the object is,
+        so that the lone finger 1 never lands on another part (a hammer's handle)."""
+        choices = self._yaw_choices(axis)
+        geoms = set(self.world.part_geoms(obj, part))
+        rest = [g for g in self._body_geoms(obj) if g not in geoms]
+        if rest:
+            towards = P.points_of(self.model, self.data, rest).mean(axis=0) - centre
+            towards[2] = 0.0
+            if abs(float(towards @ np.cross([0, 0, 1.0], axis))) > 0.01:
+                choices.sort(key=lambda r: float(r[:, 1] @ towards))
+        return choices
+
+    def _grasp_centre(self, obj, part, geo: P.PartGeometry) -> np.ndarray:
+        """Where along the part's axis to centre the hand so that fingers 2 and 3 (at
+        ±0.045 m along the hand's x) stay clear of the object's other geoms."""
+        geoms = set(self.world.part_geoms(obj, part))
+        rest = [g for g in self._body_geoms(obj) if g not in geoms]
+        lo, hi = geo.span(geo.axis)
+        if not rest:
+            return geo.centre
+        pts = P.points_of(self.model, self.data, rest) - geo.centre
+        along, across = pts @ geo.axis, pts @ geo.across
+        near = np.abs(across) < 0.06
+        low_bound, high_bound = lo, hi
+        if np.any(near & (along <= 0)):
+            low_bound = max(lo, float(along[near & (along <= 0)].max()) + HAND_HALF_LENGTH)
+        if np.any(near & (along > 0)):
+            high_bound = min(hi, float(along[near & (along > 0)].min()) - HAND_HALF_LENGTH)
+        if low_bound <= high_bound:
+            shift = min(max(0.0, low_bound), high_bound) if low_bound > 0 or high_bound < 0 \
+                else 0.0
+        else:                              # no clear slot: the middle of what is left
+            shift = 0.5 * (low_bound + high_bound)
+        shift = float(np.clip(shift, lo, hi))
+        return geo.centre + shift * geo.axis
+
+    def _relative_to_hand(self, obj: str) -> np.ndarray:
+        pos, rot = self.arm.tcp_pose()
+        return rot.T @ (self._object_pose(obj)[0] - pos)
+
+    def _release_and_retreat(self) -> None:
+        self.arm.open_hand()
+        self._retreat(0.06)
+        self.held = None
+
+    # --- placeOn ---------------------------------------------------------------------------
+    def place_on(self, dest: tuple[str, str] | None = None) -> Result:
+        """Put the held object down on ``dest`` = (object, part), or on the default place."""
+        where = "the default place" if dest is None else f"{dest[1]}({dest[0]})"
+        name = f"placeOn {where}"
+        if self.held is None:
+            return Result("placeOn", False, f"{name}: nothing in the hand to place")
+        obj, _ = self.held
+        if dest is not None and dest[0] == obj:
+            return Result("placeOn", False, f"{name}: cannot place {obj} on itself")
+        held_geoms = self._body_geoms(obj)
+        if dest is None:
+            dest_geoms = (self._table_geom,)
+            spot = self._free_spot(obj, None)
+        else:
+            dest_geoms = self.world.part_geoms(*dest)
+            spot = self._free_spot(obj, dest)
+        if spot is None:
+            return Result("placeOn", False, f"{name}: no free spot on it")
+        tcp, rot = self.arm.tcp_pose()
+        bottom = P.points_of(self.model, self.data, held_geoms)[:, 2].min()
+        drop = tcp[2] - bottom                    # TCP height above the object's underside
+        target = np.array([spot[0], spot[1], spot[2] + drop + 0.01])
+        plan = self._plan([("above the spot", target + [0, 0, APPROACH], rot),
+                           ("set-down pose", target, rot)], name)
+        if plan is not None:
+            return Result("placeOn", False, plan)
+        motion = self.arm.move_to(target + [0, 0, APPROACH], rot, what="above the spot")
+        if not motion.ok:
+            return Result("placeOn", False, f"{name}: {motion.reason}")
+        landing = frozenset(set(range(self.model.ngeom)) - set(held_geoms)
+                            - set(self.arm.robot_geoms))
+        self.arm.move_line(target - [0, 0, 0.02], rot, speed=0.05,
+                           guard=lambda: self._touching(held_geoms, landing), what="set-down")
+        self.arm.open_hand()
+        self.held = None
+        self._retreat()
+        start = self._object_pose(obj)[0]
+        self.arm.wait(HOLD_TIME)
+        moved = float(np.linalg.norm(self._object_pose(obj)[0] - start))
+        on_dest = self._touching(held_geoms, dest_geoms)
+        by_robot = self._touching(held_geoms, self.arm.robot_geoms)
+        details = {"moved": moved, "on_target": on_dest}
+        if not on_dest or moved >= REST_LIMIT or by_robot:
+            under = self._label_names(self._contacts_of(held_geoms))
+            return Result("placeOn", False, f"{name}: {obj} rests on {under}, moved "
+                                            f"{moved * 1000:.1f} mm in 1 s", details)
+        return Result("placeOn", True, f"{name}: {obj} rests on it, moved "
+                                       f"{moved * 1000:.1f} mm in 1 s", details)
+
+    def _contacts_of(self, geoms) -> set[int]:
+        mine = frozenset(geoms)
+        out = set()
+        for c in self.data.contact[: self.data.ncon]:
+            if c.geom1 in mine and c.geom2 not in mine:
+                out.add(int(c.geom2))
+            elif c.geom2 in mine and c.geom1 not in mine:
+                out.add(int(c.geom1))
+        return out
+
+    def _free_spot(self, obj: str, dest) -> np.ndarray | None:
+        """A point on the destination's top surface clear of other objects.
+
+        Default place: the free point of the reachable table region nearest its centre line
+        on the arm's side; a named part: its top, at the candidate point nearest its centre
+        with room for the held object.
+        """
+        others = [o for o in self.world.objects if o != obj and
+                  self.world.object_body(o) != self.world.object_body(obj)]
+        other_pts = [P.points_of(self.model, self.data, self._body_geoms(o))
+                     for o in others if o != (dest[0] if dest else None)
+                     and self.world.object_body(o) != self._table_body()]
+        other_xy = np.vstack([p[:, :2] for p in other_pts]) if other_pts else np.zeros((0, 2))
+        if dest is None or self.world.object_body(dest[0]) == self._table_body():
+            (x0, x1), (y0, y1) = W.TABLE_REGION
+            xs, ys = np.meshgrid(np.linspace(x0, x1, 12), np.linspace(y0, y1, 16))
+            cand = np.column_stack([xs.ravel(), ys.ravel()])
+            prefer = np.array([0.40, -0.15])
+            top = self.world.table_top_z
+        else:
+            geo = P.part_geometry(self.model, self.data, self.world.part_geoms(*dest))
+            lo, hi = geo.span(geo.axis)
+            lo2, hi2 = geo.span(geo.across)
+            grid = [geo.centre[:2] + a * geo.axis[:2] + b * geo.across[:2]
+                    for a in np.linspace(lo * 0.6, hi * 0.6, 7)
+                    for b in np.linspace(lo2 * 0.6, hi2 * 0.6, 7)]
+            cand = np.array(grid)
+            prefer = geo.centre[:2]
+            top = geo.top
+        if len(other_xy):
+            clear = np.min(np.linalg.norm(cand[:, None, :] - other_xy[None], axis=2), axis=1)
+            cand = cand[clear > FREE_RADIUS]
+        if not len(cand):
+            return None
+        best = cand[np.argmin(np.linalg.norm(cand - prefer, axis=1))]
+        return np.array([best[0], best[1], top])
+
+    def _table_body(self) -> int:
+        return int(self.model.geom_bodyid[self._table_geom])
+
+    # --- push ------------------------------------------------------------------------------
+    def push(self, obj: str, part: str, distance: float = PUSH_DISTANCE) -> Result:
+        name = f"push {part}({obj})"
+        if self.held is not None:
+            return Result("push", False, f"{name}: the hand holds {self.held[0]}")
+        geoms = set(self.world.part_geoms(obj, part))
+        geo = self._geometry(obj, part)
+        body_geoms = self._body_geoms(obj)
+        rest = [g for g in body_geoms if g not in geoms]
+        rest_pts = P.points_of(self.model, self.data, rest) if rest else np.zeros((0, 3))
+        radial = geo.centre[:2] / np.linalg.norm(geo.centre[:2])
+        base_angle = math.atan2(radial[1], radial[0])
+        floor = self.world.table_top_z if geo.bottom > self.world.table_top_z - 0.05 else 0.0
+        z = max(floor + FINGER_REACH_BELOW + 0.008, min(geo.centre[2], geo.top - 0.005))
+        plan, chosen = None, None
+        for offset in (0.0, 0.5, -0.5, 1.0, -1.0):          # radial first, then fanning out
+            ang = base_angle + offset
+            d = np.array([math.cos(ang), math.sin(ang), 0.0])
+            v = np.cross([0.0, 0.0, 1.0], d)
+            lo, _ = geo.span(d)
+            # the lane the fist sweeps must meet this part before any other part
+            if len(rest_pts):
+                rel = rest_pts - geo.centre
+                lane = (np.abs(rel @ v) < HAND_RADIUS) & (rel @ d < lo + 0.01)
+                lane &= rel[:, 2] < z - geo.centre[2] + 0.05
+                if np.any(lane):
+                    continue
+            start = geo.centre + (lo - HAND_RADIUS - 0.02) * d
+            start[2] = z
+            end = start + (0.02 + distance + 0.012) * d
+            rot = C.top_down(v[:2])
+            plan = self._plan([("above the push start", start + [0, 0, APPROACH], rot),
+                               ("push start", start, rot), ("push end", end, rot)], name)
+            if plan is None:
+                chosen = (d, v, start, end, rot)
+                break
+        if chosen is None:
+            return Result("push", False, plan or f"{name}: no approach reaches {part} first")
+        d, v, start, end, rot = chosen
+        self.arm.close_hand(timeout=0.6)
+        motion = self.arm.move_to(start + [0, 0, APPROACH], rot, what="above the push start")
+        if not motion.ok:
+            return Result("push", False, f"{name}: {motion.reason}")
+        motion = self.arm.move_line(start, rot, speed=0.08,
+                                    guard=lambda: self.arm.hand_touches(), what="push start")
+        if not motion.ok or motion.stopped_by_guard:
+            touched = self._hand_contacts()
+            self._retreat()
+            return Result("push", False, f"{name}: the hand hit {self._label_names(touched)} "
+                                         f"before the push")
+        first: list[int] = []
+        body_set = frozenset(body_geoms)
+
+        def record_first():
+            if not first:
+                hit = self._hand_contacts() & body_set
+                if hit:
+                    first.extend(sorted(hit))
+        self.arm.step_hooks.append(record_first)
+        pos0, rot0 = self._object_pose(obj)
+        try:
+            self.arm.move_line(end, rot, speed=0.05, what="push end")
+        finally:
+            self.arm.step_hooks.remove(record_first)
+        self._retreat(0.08)
+        self.arm.wait(0.3)
+        pos1, rot1 = self._object_pose(obj)
+        along = float((pos1 - pos0) @ d)
+        sideways = float(abs((pos1 - pos0) @ v))
+        tilt = math.acos(float(np.clip(rot1[:, 2] @ rot0[:, 2], -1, 1)))
+        first_part = bool(first) and all(g in geoms for g in first)
+        details = {"moved": along, "sideways": sideways, "tilt_deg": math.degrees(tilt)}
+        ok = (first_part and along >= PUSH_FRACTION * distance and sideways < PUSH_SIDEWAYS
+              and tilt < PUSH_TILT)
+        summary = (f"moved {along * 100:.1f} cm of {distance * 100:.0f} cm, "
+                   f"{sideways * 100:.1f} cm sideways, tilted {math.degrees(tilt):.1f} deg")
+        if not first:
+            return Result("push", False, f"{name}: the hand never touched {obj}", details)
+        if not first_part:
+            return Result("push", False, f"{name}: first contact on "
+                                         f"{self._label_names(first)}, not {part}", details)
+        return Result("push", ok, f"{name}: {summary}", details)
+
+    # --- press -----------------------------------------------------------------------------
+    def press(self, obj: str, part: str) -> Result:
+        name = f"press {part}({obj})"
+        if self.held is not None:
+            return Result("press", False, f"{name}: the hand holds {self.held[0]}")
+        geoms = self.world.part_geoms(obj, part)
+        button = min(geoms, key=lambda g: self.model.geom(g).name)   # buttonPart1 first
+        body = int(self.model.geom_bodyid[button])
+        joints = [j for j in range(self.model.njnt) if self.model.jnt_bodyid[j] == body
+                  and self.model.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE]
+        if not joints:
+            return Result("press", False, f"{name}: {part} has no spring joint to press")
+        joint = joints[0]
+        adr = int(self.model.jnt_qposadr[joint])
+        travel_range = float(abs(self.model.jnt_range[joint][0]))
+        top = P.points_of(self.model, self.data, [button])
+        press_xy = top[:, :2].mean(axis=0)
+        top_z = float(top[:, 2].max())
+        geo = self._geometry(obj, part)
+        plan, chosen = None, None
+        self.arm.close_hand(timeout=0.6)
+        for rot in self._yaw_choices(geo.axis):
+            # The closed fingertips meet at the pinch site: aim that at the button.
+            pinch_off = self._pinch_offset(rot)
+            above = np.array([press_xy[0], press_xy[1], top_z + 0.04]) - pinch_off
+            bottom = np.array([press_xy[0], press_xy[1], top_z - travel_range - 0.004]) \
+                - pinch_off
+            plan = self._plan([("above the button", above + [0, 0, 0.06], rot),
+                               ("button", bottom, rot)], name)
+            if plan is None:
+                chosen = (above, bottom, rot)
+                break
+        if chosen is None:
+            return Result("press", False, plan)
+        above, bottom, rot = chosen
+        motion = self.arm.move_to(above + [0, 0, 0.06], rot, what="above the button")
+        if not motion.ok:
+            return Result("press", False, f"{name}: {motion.reason}")
+        self.arm.move_line(above, rot, speed=0.08, what="above the button")
+        deepest = [0.0]
+        touched = [False]
+
+        def watch():
+            deepest[0] = max(deepest[0], -float(self.data.qpos[adr]))
+            if not touched[0] and self._touching([button], self.arm.robot_geoms):
+                touched[0] = True
+        self.arm.step_hooks.append(watch)
+        try:
+            self.arm.move_line(bottom, rot, speed=0.03, what="press")
+            self.arm.wait(0.2)
+            self.arm.move_line(above + [0, 0, 0.04], rot, speed=0.08, what="release")
+        finally:
+            self.arm.step_hooks.remove(watch)
+        self.arm.wait(0.3)
+        travel = deepest[0] / travel_range
+        back = -float(self.data.qpos[adr]) / travel_range
+        details = {"travel": travel, "returned_to": back}
+        summary = f"travelled {travel * 100:.0f} % of its range, back to {back * 100:.0f} %"
+        if not touched[0]:
+            return Result("press", False, f"{name}: the hand never touched the button "
+                                          f"({summary})", details)
+        ok = travel >= PRESS_FRACTION and back < PRESS_RETURN
+        return Result("press", ok, f"{name}: {summary}", details)
+
+    def _pinch_offset(self, rot) -> np.ndarray:
+        """World offset from the TCP to the closed fingertips' meeting point at ``rot``."""
+        m = self.model
+        site = m.site(W.PINCH_SITE).id
+        hand = m.site(W.TCP_SITE).id
+        local = m.site_pos[site] - m.site_pos[hand]      # both sites are on the hand body
+        return rot @ local
+
+    # --- hand-over -------------------------------------------------------------------------
+    def hand_over(self) -> Result:
+        """Bring the held object to the user: in front of them, rest of it facing them."""
+        if self.held is None:
+            return Result("handOver", False, "hand-over: nothing in the hand")
+        obj, part = self.held
+        geoms = self.world.part_geoms(obj, part)
+        tcp, rot = self.arm.tcp_pose()
+        toward = USER_POS - HANDOVER_POS[:2]
+        toward /= np.linalg.norm(toward)
+        rest = [g for g in self._body_geoms(obj) if g not in set(geoms)]
+        target_rot = rot
+        if rest:
+            rest_c = P.points_of(self.model, self.data, rest).mean(axis=0)
+            v = rest_c[:2] - tcp[:2]
+            if np.linalg.norm(v) > 0.01:
+                yaw = math.atan2(toward[1], toward[0]) - math.atan2(v[1], v[0])
+                rz = np.array([[math.cos(yaw), -math.sin(yaw), 0],
+                               [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
+                target_rot = rz @ rot
+        candidates = [target_rot]
+        if target_rot is not rot:
+            candidates.append(rot)        # reachable without turning? then report that
+        q = None
+        for cand in candidates:
+            q = self.arm.solve_ik(HANDOVER_POS, cand)
+            if q is not None:
+                target_rot = cand
+                break
+        if q is None:
+            return Result("handOver", False, "hand-over pose unreachable at "
+                                             f"({HANDOVER_POS[0]:.2f}, {HANDOVER_POS[1]:.2f}, "
+                                             f"{HANDOVER_POS[2]:.2f})")
+        lift = tcp + [0, 0, 0.05]
+        self.arm.move_line(lift, rot, speed=0.08, what="lift")
+        motion = self.arm.move_joints(q, speed_scale=0.6)
+        self.arm.wait(0.5)
+        on_part = self.arm.fingers_touching(geoms)
+        reached = float(np.linalg.norm(self.arm.tcp_pose()[0] - HANDOVER_POS))
+        facing = None
+        if rest:
+            rest_c = P.points_of(self.model, self.data, rest).mean(axis=0)
+            v = rest_c[:2] - self.arm.tcp_pose()[0][:2]
+            facing = float(v @ toward / max(np.linalg.norm(v), 1e-9))
+        details = {"fingers_on_part": on_part, "pose_error": reached, "facing": facing}
+        if on_part < 2:
+            return Result("handOver", False, f"hand-over: {obj} no longer held by {part} "
+                                             f"({on_part} finger(s))", details)
+        if not motion.ok or reached > 0.03:
+            return Result("handOver", False, f"hand-over: pose missed by {reached * 100:.1f} cm",
+                          details)
+        if facing is not None and facing < 0.7:
+            return Result("handOver", False, f"hand-over: the rest of {obj} does not face the "
+                                             f"user (cos {facing:.2f})", details)
+        turned = "" if facing is None else f", the rest of {obj} towards the user"
+        return Result("handOver", True, f"hand-over: {obj} held by {part} in front of the "
+                                        f"user{turned}", details)
+
+    def release(self) -> None:
+        """Open the hand (the user takes the object) and forget it."""
+        self.arm.open_hand()
+        self.held = None
+
