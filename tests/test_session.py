@@ -104,3 +104,29 @@ def test_cli_refuses_bad_scene_in_one_line(tmp_path, command, name, text, named)
     assert len(lines) == 1, run.stderr
     assert named.lower() in lines[0].lower()
     assert not (tmp_path / "p.json").exists()   # nothing written for a refused scene
+
+
+def test_kill_between_answers_keeps_every_confirmed_step(tmp_path, knife_scene):
+    # A yes is on disk before the next proposal is made: SIGKILL while the session waits
+    # for its next answer, and the profile holds the confirmed step.
+    from intent.profile import Profile
+    profile = tmp_path / "me.json"
+    proc = subprocess.Popen([sys.executable, "-m", "intent", "session", str(knife_scene),
+                             "--profile", str(profile), "--rounds", "0"],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        proc.stdin.write("y\n")
+        proc.stdin.flush()
+        for line in proc.stdout:                # wait until it says it saved
+            if line.strip().startswith("saved profile"):
+                break
+        for line in proc.stdout:                # and is waiting on the next proposal
+            if "accept?" in line:
+                break
+        proc.kill()
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    history = Profile.load(profile).history
+    assert [(r["group"], r["task"]) for r in history] == [("knife", "use")]
