@@ -67,10 +67,12 @@ def stock_directory() -> Path:
     """The stock rule base: the installed ``intent.logic`` package, else ``./logic``."""
     try:
         installed = importlib.resources.files("intent.logic")
-        path = Path(str(installed))
-        if path.is_dir() and any(path.glob("*.pl")):
-            return path
-    except (ModuleNotFoundError, TypeError, ValueError):
+        # A namespace package (logic/ has no __init__.py) gives a MultiplexedPath, whose
+        # str() is not a path: take the directory of its first rule file.
+        for entry in installed.iterdir():
+            if entry.name.endswith(".pl"):
+                return Path(str(entry)).parent
+    except (ModuleNotFoundError, TypeError, ValueError, OSError):
         pass
     checkout = Path(__file__).resolve().parents[1] / "logic"
     if checkout.is_dir():
