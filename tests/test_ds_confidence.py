@@ -51,7 +51,7 @@ def test_bad_bounds_are_refused():
         signed_confidence(float("nan"), 1.0)
 
 
-@settings(max_examples=500, deadline=None)
+@settings(max_examples=500, deadline=None, derandomize=True)
 @given(unit, unit)
 def test_matches_equation_3_as_printed(a, b):
     bel, pl = min(a, b), max(a, b)
@@ -64,7 +64,7 @@ def q_of(bel, pl):
     return pl / (1 + pl - bel)
 
 
-@settings(max_examples=500, deadline=None)
+@settings(max_examples=500, deadline=None, derandomize=True)
 @given(unit, unit, unit, unit)
 def test_signed_confidence_orders_like_q(a, b, c, d):
     x = (min(a, b), max(a, b))
@@ -77,7 +77,7 @@ def test_signed_confidence_orders_like_q(a, b, c, d):
         assert sx < sy
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(unit, unit)
 def test_with_pl_one_signed_confidence_orders_like_bel(a, b):
     if a < b:

@@ -101,7 +101,7 @@ def test_conjunction_and_disjunction_of_many():
 
 # --- properties -------------------------------------------------------------------------
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(intervals(), intervals())
 def test_operators_stay_valid_and_obey_de_morgan(a, b):
     for out in (a & b, a | b, ~a):
@@ -111,7 +111,7 @@ def test_operators_stay_valid_and_obey_de_morgan(a, b):
     assert math.isclose(lhs.pl, rhs.pl, abs_tol=1e-12)
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(intervals(), intervals())
 def test_the_three_modus_ponens_forms_agree_when_rule_pl_is_one(a, r):
     rule = Interval(r.bel, 1.0)
@@ -122,7 +122,7 @@ def test_the_three_modus_ponens_forms_agree_when_rule_pl_is_one(a, r):
     assert forms[0].pl == 1.0
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(intervals(), intervals())
 def test_modus_ponens_is_valid_and_monotone_in_the_antecedent(a, r):
     out = modus_ponens(a, r)

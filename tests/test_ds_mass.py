@@ -115,7 +115,7 @@ def total(m: MassFunction) -> float:
     return math.fsum(v for _, v in m.items())
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(masses())
 def test_bel_below_pl_and_duality(m):
     for a in all_subsets(m.frame):
@@ -126,7 +126,7 @@ def test_bel_below_pl_and_duality(m):
     assert sum(pignistic(m).values()) == pytest.approx(1.0)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(st.integers(2, 4).flatmap(lambda n: st.tuples(masses(n), masses(n))))
 def test_combination_sums_to_one_and_is_commutative(pair):
     m1, m2 = pair
@@ -141,7 +141,7 @@ def test_combination_sums_to_one_and_is_commutative(pair):
     assert m12.isclose(m21, 1e-12) and k12 == pytest.approx(k21, abs=1e-15)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(st.integers(2, 4).flatmap(lambda n: st.tuples(masses(n), masses(n), masses(n))))
 def test_dempster_is_associative(triple):
     m1, m2, m3 = triple
@@ -153,7 +153,7 @@ def test_dempster_is_associative(triple):
     assert left.isclose(right, 1e-9)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(masses())
 def test_vacuous_mass_is_neutral(m):
     for rule in ("dempster", "yager"):
@@ -161,7 +161,7 @@ def test_vacuous_mass_is_neutral(m):
         assert k == 0.0 and out.isclose(m, 1e-12)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(st.integers(2, 4).flatmap(lambda n: st.tuples(masses(n), masses(n))))
 def test_yager_keeps_total_mass_with_the_conflict_on_theta(pair):
     m1, m2 = pair
@@ -195,7 +195,7 @@ unit = st.floats(0.0, 1.0, allow_nan=False)
 intervals = st.tuples(unit, unit).map(lambda ab: Interval(min(ab), max(ab)))
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(intervals, intervals)
 def test_and_or_not_equal_dempster_on_the_product_frame(a, b):
     joint, k = combine(lift(a, 0), lift(b, 1))
@@ -223,7 +223,7 @@ def b_interval(m: MassFunction) -> tuple[float, float]:
     return m.belief(b_true), m.plausibility(b_true)
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(intervals, intervals)
 def test_modus_ponens_forms_are_combinations_on_the_product_frame(a, r):
     # material = conjunctive combination with the conflict sent to ignorance (Yager)
