@@ -262,6 +262,7 @@ class CompiledScene:
             return dict(self._base)
         if any(a in self._ad_atoms for a in overrides):
             # problog recomputes the annotated disjunctions' complements.
+            overrides = self._normalised_ads(overrides)
             weights = self._sdd.extract_weights(self._semiring, weights=overrides)
             out = dict(self._base)
             for atom, w in weights.items():
@@ -272,6 +273,30 @@ class CompiledScene:
         out = dict(self._base)
         for atom, p in overrides.items():
             out[self._sdd.atom2var[atom]] = (p, 1.0 - p)
+        return out
+
+    def _normalised_ads(self, overrides: dict) -> dict:
+        """Scale the other heads of an annotated disjunction whose member a habit raised.
+
+        A habit p on one head h of ``p1::h1; ...; pk::hk`` keeps the others' ratios but
+        shrinks them when needed so that p + Σ others <= 1 (the disjunction stays a
+        distribution; its "none" weight is recomputed by problog).
+        """
+        out = dict(overrides)
+        for c in self._sdd.constraints():
+            if not c.is_nontrivial():
+                continue
+            members = [abs(n) for n in c.nodes]
+            fixed = [a for a in members if a in overrides]
+            if not fixed:
+                continue
+            others = [a for a in members if a not in overrides]
+            given = sum(overrides[a] for a in fixed)
+            rest = sum(float(self._sdd.get_node(a).probability) for a in others)
+            if given + rest > 1.0 and rest > 0.0:
+                scale = max(0.0, 1.0 - given) / rest
+                for a in others:
+                    out[a] = float(self._sdd.get_node(a).probability) * scale
         return out
 
     def evaluate(self, habits=None) -> Marginals:
