@@ -64,9 +64,10 @@ def test_bad_records_fail_with_file_and_line(tmp_path):
 
 @pytest.fixture(scope="module")
 def full_run(tmp_path_factory):
-    """The committed setting: three simulated subjects, 110 records per group, seed 0."""
+    """The committed setting (three simulated subjects, 110 records per group, seed 0),
+    with 3 replication seeds instead of 10 to keep the test short."""
     out_dir = tmp_path_factory.mktemp("all")
-    out = intent("experiment", "all", "--json", "--out", out_dir)
+    out = intent("experiment", "all", "--json", "--out", out_dir, "--replications", "3")
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout), out_dir
 
@@ -84,15 +85,21 @@ def test_full_run_shows_the_issue_claims(full_run):
     ts = result["timesteps"]
     assert ts["all"]["E2"]["50"]["mean"] < ts["all"]["E2"]["5"]["mean"]
     assert ts["single"]["E2"]["50"]["mean"] < ts["single"]["E2"]["5"]["mean"]
+    rep = result["replications"]
+    assert rep["seeds"] == [0, 1, 2]
+    for kind in ("single", "multi"):
+        claims = rep[kind]["claims_hold"]
+        assert claims["E3 <= 1.10 * E2"] == claims["E3 < E1"] == 3, kind
+        assert claims["E2 <= 1.15 * oracle"] == 3, kind
 
 
 def test_full_run_writes_every_figure_and_the_report(full_run):
     result, out_dir = full_run
     for name in ("fig7_habits_single", "fig8_habits_multi", "fig9_timesteps", "fig10_lr",
                  "fig11_action_intent", "fig12_action_sequence", "fig13_ablation",
-                 "fig14_learners"):
+                 "fig14_learners", "fig15_replications"):
         assert (out_dir / f"{name}.png").stat().st_size > 1000, name
-    for part in ("habits", "timesteps", "lr", "ablation"):
+    for part in ("habits", "timesteps", "lr", "ablation", "replications"):
         assert json.loads((out_dir / f"{part}.json").read_text()) == result[part]
     report = (out_dir / "report.md").read_text()
     assert "3.225" in report and "| E3 |" in report    # the paper's numbers beside ours

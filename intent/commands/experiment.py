@@ -6,7 +6,7 @@ import json
 
 HELP = "reproduce the paper's experiments on habit records (SPEC §6)"
 
-EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "all")
+EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "replications", "all")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,6 +35,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="Eq. 2's i = 1: the most recent or the oldest feedback")
     parser.add_argument("--learner", action="append", default=None, metavar="NAME",
                         help="learners to compare with Eq. 2 (default: every registered)")
+    parser.add_argument("--replications", type=int, default=10,
+                        help="seeds of the simulated subjects for the replications "
+                             "(default: %(default)s; the first is --seed)")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr")
 
@@ -46,6 +49,7 @@ def run(args) -> int:
     from intent.experiments.run import Config, run_experiment
 
     for name, value, low in (("--rounds", args.rounds, 1), ("--test-size", args.test_size, 1),
+                             ("--replications", args.replications, 1),
                              ("--records-per-group", args.records_per_group, 2)):
         if value < low:
             raise IntentError(f"{name} {value}: must be at least {low}")
@@ -62,7 +66,7 @@ def run(args) -> int:
                     order=args.order,
                     learners=tuple(args.learner) if args.learner else None,
                     logic=args.logic, out=Path(args.out) if args.out else None,
-                    progress=not args.no_progress)
+                    replications=args.replications, progress=not args.no_progress)
     result = run_experiment(args.experiment, config)
     if args.json:
         print(json.dumps(result, indent=1))

@@ -212,8 +212,36 @@ def ablation_figures(data: dict, out: Path) -> list[Path]:
     return written
 
 
+def replications_figure(data: dict, out: Path) -> list[Path]:
+    """Per method: each seed's mean test interactions (dots) and their mean (bar)."""
+    if not data.get("seeds"):
+        return []
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
+    for ax, kind, title in ((axes[0], "single", "(a) single objects"),
+                            (axes[1], "multi", "(b) multi-object groups")):
+        methods = data[kind]["methods"]
+        names = [m for m in METHOD_ORDER if m in methods]
+        names += [m for m in methods if m not in names]
+        means = [methods[m]["test"]["mean"] for m in names]
+        colours = [COLOURS.get(m, COLOURS.get(m.split("[")[0], "#cccccc")) for m in names]
+        ax.bar(range(len(names)), means, color=colours, edgecolor="k", lw=0.4,
+               alpha=0.75)
+        for k, m in enumerate(names):
+            ys = [e[kind][m]["test"] for e in data["per_seed"]]
+            ax.scatter([k] * len(ys), ys, color="k", s=8, zorder=3)
+        ax.set_xticks(range(len(names)))
+        ax.set_xticklabels(names, rotation=35, ha="right", fontsize=7)
+        ax.set_ylabel("mean interactions per seed")
+        ax.set_title(f"{title}: {len(data['seeds'])} seeds of the three subjects", fontsize=9)
+        ax.set_ylim(bottom=0)
+    fig.suptitle("Replications: the ablation on regenerated subjects (dots = seeds)",
+                 fontsize=10)
+    return [_save(fig, out / "fig15_replications.png")]
+
+
 DRAWERS = {"habits": habits_figures, "timesteps": timesteps_figure, "lr": lr_figure,
-           "ablation": ablation_figures}
+           "ablation": ablation_figures, "replications": replications_figure}
 
 
 def draw(name: str, data: dict, out) -> list[Path]:
@@ -223,4 +251,5 @@ def draw(name: str, data: dict, out) -> list[Path]:
     return DRAWERS[name](data, out)
 
 
-__all__ = ["draw", "habits_figures", "timesteps_figure", "lr_figure", "ablation_figures"]
+__all__ = ["draw", "habits_figures", "timesteps_figure", "lr_figure", "ablation_figures",
+           "replications_figure"]

@@ -155,6 +155,7 @@ def render(results: dict, settings: dict) -> str:
                                                   for c in cells)
                      + f" | {_ms(lr['E2_after_training'][str(alpha)])} |")
 
+    lines += replications_section(results.get("replications"))
     lines += ["", "## The issue's checks on this run", ""]
     for claim, ok, numbers in checks(results):
         mark = "n/a" if ok is None else ("holds" if ok else "**does not hold**")
@@ -163,8 +164,56 @@ def render(results: dict, settings: dict) -> str:
     lines += commentary(results)
     lines += ["", "Figures: `fig7_habits_single.png`, `fig8_habits_multi.png`, "
               "`fig9_timesteps.png`, `fig10_lr.png`, `fig11_action_intent.png`, "
-              "`fig12_action_sequence.png`, `fig13_ablation.png`, `fig14_learners.png`.", ""]
+              "`fig12_action_sequence.png`, `fig13_ablation.png`, `fig14_learners.png`, "
+              "`fig15_replications.png`.", ""]
     return "\n".join(lines)
+
+
+def replications_section(rep: dict | None) -> list[str]:
+    """The ablation and learners over regenerated subjects (mean ± sd over seeds)."""
+    if not rep or not rep.get("seeds"):
+        return []
+    seeds = rep["seeds"]
+    lines = ["", f"## Replications over {len(seeds)} seeds of the simulated subjects", "",
+             f"Seeds {seeds[0]}–{seeds[-1]} (the first is the run above). Each cell is the "
+             "mean ± sd over seeds of the per-seed mean interactions: test records after "
+             "full training, and the training records as the user lived them.", "",
+             "| method | single, test | single, lived | multi, test | multi, lived |",
+             "|---|---|---|---|---|"]
+    for m in rep["single"]["methods"]:
+        cells = []
+        for kind in ("single", "multi"):
+            e = rep[kind]["methods"].get(m, {})
+            cells += [_ms(e.get("test")), _ms(e.get("training"))]
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    lines += ["", "Paired against the plain method (Eq. 2, point intervals; negative = fewer "
+              "interactions; wins = seeds where the variant needed fewer):", "",
+              "| variant | kind | Δ test | test wins | Δ lived | lived wins |",
+              "|---|---|---|---|---|---|"]
+    for kind in ("single", "multi"):
+        for m, e in rep[kind]["methods"].items():
+            vs = e.get("vs_eq2")
+            if vs:
+                lines.append(f"| {m} | {kind} | {vs['test']['mean']:+.3f} ± "
+                             f"{vs['test']['std']:.3f} | {vs['test_wins']}/{len(seeds)} | "
+                             f"{vs['training']['mean']:+.3f} ± {vs['training']['std']:.3f} | "
+                             f"{vs['training_wins']}/{len(seeds)} |")
+    steps = list(next(iter(rep["single"].get("steps", {}).values()), {}))
+    if steps:
+        lines += ["", f"Initial learning (the first subject) over the seeds: test interactions "
+                  f"after {', '.join(steps)} training steps (mean ± sd over seeds).", "",
+                  "| method | kind | " + " | ".join(f"after {s}" for s in steps) + " |",
+                  "|---|---|" + "---|" * len(steps)]
+        for kind in ("single", "multi"):
+            for m, by_step in rep[kind]["steps"].items():
+                lines.append(f"| {m} | {kind} | "
+                             + " | ".join(_ms(by_step[s]) for s in steps) + " |")
+    lines += ["", "How often the issue's claims hold over the seeds:", "",
+              "| claim | single | multi |", "|---|---|---|"]
+    for claim in rep["single"]["claims_hold"]:
+        lines.append(f"| {claim} | {rep['single']['claims_hold'][claim]}/{len(seeds)} | "
+                     f"{rep['multi']['claims_hold'][claim]}/{len(seeds)} |")
+    return lines
 
 
 def _order(means: dict) -> str:

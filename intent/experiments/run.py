@@ -20,7 +20,7 @@ taught. ``single`` pools the one-object groups, ``multi`` the attention-ordered 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, Sequence
 
@@ -32,7 +32,7 @@ from intent.experiments.protocol import (SubjectData, SubjectRun, evaluate, lear
                                          summary, training_interactions)
 from intent.experiments.records import format_group, read_records, write_records
 
-EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "all")
+EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "replications", "all")
 DEFAULT_LEARNER = "eq2"
 
 
@@ -52,6 +52,7 @@ class Config:
     alphas: tuple[float, ...] = (0.01, 0.05, 0.1, 0.4, 0.7)
     lr_focus: tuple = simulated.LR_FOCUS
     learners: tuple[str, ...] | None = None   # None: every registered learner
+    replications: int = 10                # seeds of the simulated subjects (replications)
     logic: str | None = None
     out: Path | None = None
     progress: bool = True
@@ -180,6 +181,11 @@ def learning_variants(ctx: Context) -> list[tuple[str, Method, list[SubjectRun]]
     for label, name, options in extra:
         runs = ctx.runs(name, **options)
         out += [(f"{m.name}[{label}]", m, runs) for m in (TaskOnly(), Fused())]
+    # The D-S layer's other evidence policy: intervals discounted by source reliability,
+    # a habit's growing with its feedbacks (intent.reasoning.fused.EvidencePolicy).
+    from intent.reasoning.fused import EvidencePolicy
+    out.append(("E3[reliability]", Fused(policy=EvidencePolicy(mode="reliability")),
+                ctx.runs()))
     return out
 
 
@@ -292,14 +298,106 @@ def ablation_experiment(ctx: Context) -> dict:
     return result
 
 
+def replications_experiment(ctx: Context) -> dict:
+    """The ablation and the learners again on ``replications`` seeds of the subjects.
+
+    One seed's 10 test records per group are a small sample; this regenerates the three
+    simulated subjects with seeds ``seed, seed+1, …`` and reports, per method, the mean and
+    spread over seeds of the per-seed mean interactions (test after full training, and the
+    training records as lived), how often each of the issue's claims holds, and each
+    learner's paired difference from Eq. 2. With ``--records`` there is one data set only,
+    so there is nothing to replicate.
+    """
+    ctx.label("replications")
+    cfg = ctx.config
+    if cfg.records:
+        return {"experiment": "replications", "seeds": [],
+                "note": "records files are one data set: nothing to replicate"}
+    seeds = [cfg.seed + k for k in range(max(1, cfg.replications))]
+    per_seed = []
+    for seed in seeds:
+        if seed == cfg.seed:
+            sub = ctx
+        else:
+            sub_cfg = replace(cfg, seed=seed, out=None)
+            sub = Context(sub_cfg, ctx.kb, build_stream(sub_cfg), bar=ctx.bar)
+        base = sub.runs()
+        variants = [(name, method, base) for name, method in standard_methods().items()]
+        variants += [v for v in learning_variants(sub) if "[" in v[0]]
+        entry = {"seed": seed, "single": {}, "multi": {}}
+        for name, method, runs in variants:
+            test = {"single": [], "multi": []}
+            lived = {"single": [], "multi": []}
+            for run in runs:
+                for kind, groups in _kinds(run):
+                    for g in groups:
+                        test[kind] += evaluate(method, ctx.kb, g, rounds=cfg.rounds,
+                                               seed=seed)
+                        lived[kind] += training_interactions(method, ctx.kb, g, seed=seed)
+            for kind in ("single", "multi"):
+                entry[kind][name] = {"test": summary(test[kind])["mean"],
+                                     "training": summary(lived[kind])["mean"]}
+        # initial learning (the first subject) after each of the Fig. 9 steps
+        entry["steps"] = {}
+        for name, method, runs in variants:
+            if name not in ("E2", "E3", "oracle", "frequency"):
+                continue
+            for kind, groups in _kinds(runs[0]):
+                entry["steps"].setdefault(kind, {})[name] = {
+                    str(step): summary(v for g in groups for v in evaluate(
+                        method, ctx.kb, g, step, rounds=cfg.rounds, seed=seed))["mean"]
+                    for step in cfg.steps}
+        per_seed.append(entry)
+
+    result: dict = {"experiment": "replications", "seeds": seeds, "per_seed": per_seed}
+    for kind in ("single", "multi"):
+        methods = list(per_seed[0][kind])
+        agg = {}
+        for name in methods:
+            tests = [e[kind][name]["test"] for e in per_seed]
+            lived = [e[kind][name]["training"] for e in per_seed]
+            agg[name] = {"test": summary(tests), "training": summary(lived)}
+            if "[" in name:                       # paired against plain Eq. 2
+                plain = name.split("[")[0]
+                d_test = [e[kind][name]["test"] - e[kind][plain]["test"] for e in per_seed]
+                d_lived = [e[kind][name]["training"] - e[kind][plain]["training"]
+                           for e in per_seed]
+                agg[name]["vs_eq2"] = {
+                    "test": summary(d_test), "training": summary(d_lived),
+                    "test_wins": sum(d < 0 for d in d_test),
+                    "training_wins": sum(d < 0 for d in d_lived)}
+        claims = {
+            "E3 <= 1.10 * E2": sum(e[kind]["E3"]["test"] <= 1.10 * e[kind]["E2"]["test"]
+                                   for e in per_seed),
+            "E3 < E1": sum(e[kind]["E3"]["test"] < e[kind]["E1"]["test"] for e in per_seed),
+            "E2 <= 1.15 * oracle": sum(e[kind]["E2"]["test"]
+                                       <= 1.15 * e[kind]["oracle"]["test"]
+                                       for e in per_seed),
+            "E3 < E2": sum(e[kind]["E3"]["test"] < e[kind]["E2"]["test"] for e in per_seed),
+        }
+        steps = {name: {str(step): summary(e["steps"][kind][name][str(step)]
+                                           for e in per_seed) for step in cfg.steps}
+                 for name in per_seed[0]["steps"].get(kind, {})}
+        first, last = str(cfg.steps[0]), str(cfg.steps[-1])
+        if steps:
+            claims[f"E2 after {last} < after {first} steps"] = sum(
+                e["steps"][kind]["E2"][last] < e["steps"][kind]["E2"][first]
+                for e in per_seed)
+        result[kind] = {"methods": agg, "claims_hold": claims, "n_seeds": len(seeds),
+                        "steps": steps}
+    return result
+
+
 def all_experiments(ctx: Context) -> dict:
     return {"habits": habits_experiment(ctx), "timesteps": timesteps_experiment(ctx),
-            "lr": lr_experiment(ctx), "ablation": ablation_experiment(ctx)}
+            "lr": lr_experiment(ctx), "ablation": ablation_experiment(ctx),
+            "replications": replications_experiment(ctx)}
 
 
 RUNNERS: dict[str, Callable[[Context], dict]] = {
     "habits": habits_experiment, "timesteps": timesteps_experiment, "lr": lr_experiment,
-    "ablation": ablation_experiment, "all": all_experiments}
+    "ablation": ablation_experiment, "replications": replications_experiment,
+    "all": all_experiments}
 
 
 def run_experiment(name: str, config: Config) -> dict:
@@ -339,7 +437,8 @@ def describe(config: Config, ctx: Context) -> dict:
     return {"records": [str(p) for p in config.records] or "simulated subjects",
             "subjects": [s.name for s in ctx.stream], "seed": config.seed,
             "rounds": config.rounds, "test_size": config.test_size, "alpha": config.alpha,
-            "order": config.order, "records_per_group": config.records_per_group}
+            "order": config.order, "records_per_group": config.records_per_group,
+            "replications": config.replications}
 
 
 def _groups(runs: Sequence[SubjectRun]) -> list[tuple]:
@@ -363,7 +462,9 @@ def _work(name: str, ctx: Context) -> int:
     steps = sum(len(s.records) for s in ctx.stream)
     passes = {"habits": 1, "timesteps": 1, "lr": 1 + len(ctx.config.alphas),
               "ablation": 2 + len(learner_names(ctx.config)) - 1}
-    passes["all"] = passes["lr"] + passes["ablation"] - 1
+    reps = 0 if ctx.config.records else max(0, ctx.config.replications - 1)
+    passes["replications"] = passes["ablation"] * (1 + reps)
+    passes["all"] = passes["lr"] + passes["ablation"] * (1 + reps) - 1
     return steps * passes[name]
 
 
