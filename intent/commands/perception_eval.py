@@ -1,0 +1,56 @@
+"""``intent perception-eval``: the SPEC §9 figures on freshly rendered held-out scenes."""
+from __future__ import annotations
+
+HELP = "object accuracy, part mIoU, laser hit rate and FPS on N freshly rendered scenes"
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--n", type=int, default=100, help="held-out scenes (default 100)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="evaluation seed: scene seeds 10^9 + S*10^6 + i (default 0)")
+    parser.add_argument("--weights", default=None,
+                        help="model directory (default: the shipped perception/weights)")
+    parser.add_argument("--frames", type=int, default=12, help="frames per laser trial (default 12)")
+    parser.add_argument("--threads", type=int, default=2, help="torch threads (default 2)")
+
+
+def _allowed_parts(logic):
+    """The rule base's default parts per object, or None while no rule base module exists."""
+    try:
+        from intent.rulebase import RuleBase
+    except ModuleNotFoundError as exc:
+        if exc.name != "intent.rulebase":
+            raise
+        return None
+    return RuleBase.load(logic).default_parts
+
+
+def run(args) -> int:
+    import json
+    import sys
+
+    from intent.errors import PerceptionError
+    from perception.evaluate import EvalConfig, evaluate
+    from perception.predictor import Predictor
+
+    if args.frames < 1:
+        raise PerceptionError(f"--frames {args.frames}: must be ≥ 1")
+    predictor = Predictor(args.weights, threads=args.threads)
+    config = EvalConfig(frames=args.frames, threads=args.threads)
+
+    def tick(i: int) -> None:
+        if not args.json and (i % 10 == 0 or i == args.n):
+            print(f"  {i}/{args.n} scenes", file=sys.stderr, flush=True)
+
+    figures = evaluate(predictor, args.n, args.seed, config=config,
+                       allowed_parts=_allowed_parts(args.logic), progress=tick)
+    if args.json:
+        print(json.dumps(figures))
+        return 0
+    print(f"held-out scenes {figures['n']} (seeds {figures['seeds'][0]}..{figures['seeds'][1] - 1}), "
+          f"{figures['frames']} frames")
+    for key in ("object_accuracy", "part_miou", "laser_hit_rate", "pointed_accuracy",
+                "false_selection_rate", "spot_detection_rate", "fps"):
+        print(f"  {key:22s} {figures[key]:.3f}")
+    print("  per part IoU: " + ", ".join(f"{k} {v:.2f}" for k, v in figures["per_part_iou"].items()))
+    return 0

@@ -1,0 +1,51 @@
+"""``intent train-perception``: render training scenes and train the perception network."""
+from __future__ import annotations
+
+HELP = "render training scenes from the robot world and train the perception network"
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--n", type=int, default=2400, help="training views to render (default 2400)")
+    parser.add_argument("--epochs", type=int, default=8, help="passes over the views (default 8)")
+    parser.add_argument("--seed", type=int, default=0,
+                        help="training seed: scene seeds S*10^6 + i (default 0)")
+    parser.add_argument("--out", default=None,
+                        help="directory for model.pt + model.json (default: perception/weights)")
+    parser.add_argument("--threads", type=int, default=2, help="torch threads (default 2)")
+    parser.add_argument("--time-limit", type=float, default=1200.0,
+                        help="stop training after this many seconds (default 1200)")
+    parser.add_argument("--cache", default=None,
+                        help="an .npz to keep the rendered views in (reused if it matches)")
+
+
+def run(args) -> int:
+    import json
+    import sys
+
+    from intent.errors import PerceptionError
+    from perception.labels import LabelSpace
+    from perception.predictor import DEFAULT_WEIGHTS
+    from perception.synth import SynthConfig
+    from perception.train import TrainConfig, load_or_render, train
+
+    if args.epochs < 1:
+        raise PerceptionError(f"--epochs {args.epochs}: must be ≥ 1")
+    if args.threads < 1:
+        raise PerceptionError(f"--threads {args.threads}: must be ≥ 1")
+
+    def say(message: str) -> None:
+        print(message, file=sys.stderr, flush=True)
+
+    labels = LabelSpace.from_world_assets()
+    synth = SynthConfig()
+    config = TrainConfig(n=args.n, epochs=args.epochs, seed=args.seed, threads=args.threads,
+                         time_limit_s=args.time_limit)
+    data = load_or_render(args.cache, args.n, args.seed, labels, synth, progress=say)
+    summary = train(config, labels, data, args.out or DEFAULT_WEIGHTS, synth=synth, progress=say)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        last = summary["history"][-1] if summary["history"] else {}
+        print(f"trained {len(summary['history'])} epoch(s) in {summary['seconds']} s, "
+              f"final loss {last.get('loss', float('nan')):.4f}; weights in {summary['out']}")
+    return 0

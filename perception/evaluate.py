@@ -1,0 +1,212 @@
+"""Held-out evaluation: object accuracy, part mIoU, laser hit rate, frames per second.
+
+Each evaluation scene (seeds from :func:`perception.seeds.evaluation_seeds`, never used in
+training) is one world and one randomised view, watched for ``frames`` frames while a
+simulated user aims the laser (:func:`perception.spot.wobble_path`):
+
+* with probability ``p_target`` at a random visible object (the *target*), wobbling;
+* else half the time at the background (off every object), half the time not at all.
+
+The frames go through :class:`perception.pipeline.Perceiver` exactly as camera frames would.
+Figures (all over the whole run):
+
+* ``object_accuracy`` — over every ground-truth object instance covering at least
+  ``min_object_px`` pixels in the scene's first frame: the share whose majority predicted
+  object class inside the true mask is the true class;
+* ``part_miou`` — mean over part classes of ``IoU_p = |P_p ∩ G_p| / |P_p ∪ G_p|``, the
+  pixel sets accumulated over all first frames (classes never present and never predicted
+  are left out);
+* ``laser_hit_rate`` — over target trials: the share in which the first object the dwell
+  selected is the target;
+* ``fps`` — frames / (wall time of ``Perceiver.observe`` over all frames + ``scene()``):
+  laser detection, network, instance and dwell, end to end; rendering (the camera) excluded.
+
+Extra figures: ``pointed_accuracy`` (target trials whose scene JSON's first object is the
+target), ``false_selection_rate`` (non-target trials in which anything was selected),
+``spot_detection_rate`` (frames with a drawn spot in view that the detector found within
+3 px), ``per_part_iou``, ``per_object_accuracy``.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from perception.labels import LabelSpace
+from perception.seeds import evaluation_seeds
+from perception.spot import SpotStyle, draw_spot, wobble_path
+from perception.synth import (SceneRenderer, SynthConfig, _build, add_sensor_noise,
+                              fixed_objects, random_objects)
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    frames: int = 12
+    dwell_frames: int = 5
+    tolerance: int = 2
+    p_target: float = 0.8
+    min_object_px: int = 25
+    threads: int = 2
+
+
+class _Confusion:
+    """Accumulated per-class intersections and unions."""
+
+    def __init__(self, n_classes: int):
+        self.inter = np.zeros(n_classes, np.int64)
+        self.union = np.zeros(n_classes, np.int64)
+
+    def add(self, pred: np.ndarray, truth: np.ndarray) -> None:
+        k = len(self.inter)
+        cm = np.bincount(truth.ravel().astype(np.int64) * k + pred.ravel(),
+                         minlength=k * k).reshape(k, k)
+        tp = np.diag(cm)
+        self.inter += tp
+        self.union += cm.sum(0) + cm.sum(1) - tp
+
+    def iou(self) -> dict[int, float]:
+        """IoU of every non-background class with a non-empty union."""
+        return {c: float(self.inter[c] / self.union[c])
+                for c in range(1, len(self.inter)) if self.union[c] > 0}
+
+
+def instance_votes(pred_objects: np.ndarray, truth_objects: np.ndarray, min_px: int):
+    """``[(true class, majority predicted class)]`` for every true instance of ≥ min_px px."""
+    out = []
+    for c in np.unique(truth_objects):
+        if c == 0:
+            continue
+        mask = truth_objects == c
+        if mask.sum() < min_px:
+            continue
+        votes = np.bincount(pred_objects[mask], minlength=int(c) + 1)
+        out.append((int(c), int(votes.argmax())))
+    return out
+
+
+def pixel_scores(net, data, labels: LabelSpace, limit: int = 200) -> dict:
+    """Validation figures of an in-memory network on a dataset (training's progress line)."""
+    from perception.predictor import Predictor
+
+    pred = Predictor.from_net(net, labels, data.objects.shape[1:3])
+    conf = _Confusion(len(labels.parts) + 1)
+    votes = []
+    for i in range(min(limit, len(data.objects))):
+        p = pred.predict(data.images[i])
+        conf.add(p.parts, data.parts[i])
+        votes += instance_votes(p.objects, data.objects[i], 25)
+    ious = conf.iou()
+    return {"val_object_acc": float(np.mean([t == v for t, v in votes])) if votes else 0.0,
+            "val_part_miou": float(np.mean(list(ious.values()))) if ious else 0.0}
+
+
+def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
+             config: EvalConfig = EvalConfig(), allowed_parts=None, progress=None) -> dict:
+    """Run the protocol of the module docstring on ``n`` fresh scenes; return the figures."""
+    from perception.pipeline import Perceiver
+    from robot.world import build_world
+
+    labels = predictor.labels
+    fixed = fixed_objects(labels)
+    parts_conf = _Confusion(len(labels.parts) + 1)
+    votes = []
+    targets = hits = pointed_ok = 0
+    negatives = false_sel = 0
+    spots_drawn = spots_found = 0
+    frames_done, busy = 0, 0.0
+    for i, scene_seed in enumerate(evaluation_seeds(seed, n)):
+        rng = np.random.default_rng([scene_seed, 11])
+        objects = random_objects(rng, labels, synth, fixed)
+        world = _build(build_world, objects, scene_seed, len(fixed))
+        with SceneRenderer(world, labels, synth) as renderer:
+            clean, truth_obj, truth_part = renderer.render_clean(rng)
+        path, style, target = _laser_plan(rng, truth_obj, labels, synth, config)
+        perceiver = Perceiver(predictor, dwell_frames=config.dwell_frames,
+                              tolerance=config.tolerance, allowed_parts=allowed_parts)
+        sigma = float(rng.uniform(0.0, 6.0))
+        for t in range(config.frames):
+            frame = clean if path is None else draw_spot(clean, tuple(path[t]), style)
+            frame = add_sensor_noise(frame, rng, sigma)
+            t0 = time.perf_counter()
+            result = perceiver.observe(frame)
+            busy += time.perf_counter() - t0
+            frames_done += 1
+            if t == 0:
+                pred = perceiver.predictor.predict(frame)   # segmentation metrics, not timed
+                parts_conf.add(pred.parts, truth_part)
+                votes += instance_votes(pred.objects, truth_obj, config.min_object_px)
+            if path is not None:
+                x, y = path[t]
+                if 0 <= x < truth_obj.shape[1] and 0 <= y < truth_obj.shape[0]:
+                    spots_drawn += 1
+                    s = result.reading.spot
+                    if s is not None and np.hypot(s.x - x, s.y - y) <= 3.0:
+                        spots_found += 1
+        t0 = time.perf_counter()
+        scene = perceiver.scene()
+        busy += time.perf_counter() - t0
+        if target is not None:
+            targets += 1
+            first = perceiver.attention[0] if perceiver.attention else None
+            hits += first == target
+            pointed_ok += bool(scene["objects"]) and scene["objects"][0]["name"] == target
+        else:
+            negatives += 1
+            false_sel += bool(perceiver.attention)
+        if progress is not None:
+            progress(i + 1)
+    ious = parts_conf.iou()
+    per_obj: dict[str, list[bool]] = {}
+    for t, v in votes:
+        per_obj.setdefault(labels.object_name(t), []).append(t == v)
+    return {
+        "object_accuracy": float(np.mean([t == v for t, v in votes])) if votes else 0.0,
+        "part_miou": float(np.mean(list(ious.values()))) if ious else 0.0,
+        "laser_hit_rate": hits / targets if targets else 0.0,
+        "fps": frames_done / busy if busy > 0 else 0.0,
+        "n": n,
+        "seeds": [evaluation_seeds(seed, n).start, evaluation_seeds(seed, n).stop],
+        "frames": frames_done,
+        "object_instances": len(votes),
+        "laser_trials": targets,
+        "pointed_accuracy": pointed_ok / targets if targets else 0.0,
+        "false_selection_rate": false_sel / negatives if negatives else 0.0,
+        "negative_trials": negatives,
+        "spot_detection_rate": spots_found / spots_drawn if spots_drawn else 0.0,
+        "per_part_iou": {labels.part_name(c): round(v, 4) for c, v in ious.items()},
+        "per_object_accuracy": {k: round(float(np.mean(v)), 4) for k, v in sorted(per_obj.items())},
+    }
+
+
+def _laser_plan(rng, truth_obj, labels: LabelSpace, synth: SynthConfig, config: EvalConfig):
+    """(spot path or None, spot style, target name or None) of one trial."""
+    import cv2
+
+    style = SpotStyle.random(rng, synth.spot_core_px)
+    margin = int(np.ceil(style.core_radius)) + 1
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1, 2 * margin + 1))
+    u = rng.random()
+    if u < config.p_target:
+        counts = np.bincount(truth_obj.ravel(), minlength=len(labels.objects) + 1)
+        visible = [k for k in range(1, len(counts)) if counts[k] >= config.min_object_px]
+        rng.shuffle(visible)
+        for k in visible:
+            ys, xs = np.nonzero(cv2.erode((truth_obj == k).astype(np.uint8), kernel))
+            if len(xs):
+                j = rng.integers(len(xs))
+                # A hand's wobble: ~1 px per frame, occasional jerks, scaled to the frame.
+                path = wobble_path((xs[j], ys[j]), config.frames, rng,
+                                   sigma=1.0 * synth.spot_scale, jerk_sigma=6.0 * synth.spot_scale)
+                return path, style, labels.object_name(k)
+    if u < config.p_target + (1 - config.p_target) / 2:
+        fg = (truth_obj > 0).astype(np.uint8)
+        ys, xs = np.nonzero(cv2.erode(1 - fg, cv2.dilate(kernel, kernel)))
+        h, w = truth_obj.shape
+        keep = (xs > 8) & (xs < w - 8) & (ys > 8) & (ys < h - 8)
+        xs, ys = xs[keep], ys[keep]
+        if len(xs):
+            j = rng.integers(len(xs))
+            path = wobble_path((xs[j], ys[j]), config.frames, rng, sigma=0.5, jerk_p=0.0)
+            return path, style, None
+    return None, style, None

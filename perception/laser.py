@@ -1,0 +1,229 @@
+"""Laser-spot detection with OpenCV, the object under the spot, and dwell-based selection.
+
+Detection (one frame). A laser spot adds light: an over-exposed, near-white core a few
+pixels wide and a red or green glow around it. With the brightness ``Y = (R + G + B)/3``
+(the added light raises every channel, so the core is brighter than the surface under it
+whatever that surface's colour), a morphological white top-hat with a disc of diameter
+``2·max_radius + 1``
+
+    T(Y) = Y − open(Y)
+
+keeps only bright structures smaller than the disc. Candidates are the local maxima of
+``T(Y)`` (5×5 neighbourhood) above ``tophat_v``. A candidate is a spot when
+
+* its core is near white: the smallest channel ≥ ``core_min`` (rejects small saturated
+  coloured patches such as a remote's buttons);
+* it stands out from its surround: ``Y`` at the peak exceeds the ``ring_quantile`` quantile of
+  ``Y`` on a circle of radius 4 or ``max_radius + 1`` by ``contrast`` (the top-hat also keeps
+  the corners of large bright shapes, which fill a quarter of such a circle);
+* it glows: for the laser colour ``c`` ∈ {red, green} with chroma ``C_red = R − max(G, B)``
+  (and likewise green), the upper quartile of ``C_c`` on the annulus 2–5 px exceeds the
+  median of ``C_c`` on the annulus 8–12 px by ``glow_min``. A specular highlight on a red
+  mug has red around it too, but no *more* red near it than farther out.
+
+The answer is a :class:`LaserReading`: ``"none"``, ``"spot"`` or ``"multiple"`` (two spots of
+comparable strength: the user's intent is ambiguous).
+
+Pointing. The object under a spot is the majority label of the object-label map within the
+core radius; if most of that disc is background the spot is off any object.
+
+Dwell. :class:`DwellSelector` selects an object once the spot has stayed on it for
+``dwell_frames`` frames, forgiving up to ``tolerance`` consecutive frames elsewhere (wobble,
+a missed detection). Selected objects, in the order they were dwelled on, are the scene's
+attention order (SPEC §8).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from perception.frames import as_rgb_uint8
+
+NONE, SPOT, MULTIPLE = "none", "spot", "multiple"
+
+
+@dataclass(frozen=True)
+class Spot:
+    """One detected spot: centre (x, y) in pixels, colour, peak top-hat strength, area."""
+
+    x: float
+    y: float
+    colour: str
+    strength: float
+    area: int
+
+
+@dataclass(frozen=True)
+class LaserReading:
+    """What a frame says about the laser: ``status`` in {"none", "spot", "multiple"}."""
+
+    status: str
+    spots: tuple[Spot, ...] = ()
+
+    @property
+    def spot(self) -> Spot | None:
+        """The spot when exactly one was seen, else None."""
+        return self.spots[0] if self.status == SPOT else None
+
+
+@dataclass(frozen=True)
+class SpotDetector:
+    """Finds laser spots in RGB frames (see the module docstring for the method)."""
+
+    max_radius: int = 6            # px; larger bright blobs are not a laser spot
+    tophat_v: float = 25.0         # top-hat threshold on brightness Y (0–255)
+    core_min: float = 95.0         # the core's smallest channel: a laser core is near white
+    contrast: float = 30.0         # peak of Y above the surround's quantile
+    ring_quantile: float = 0.85    # the surround quantile (see the module docstring)
+    glow_min: float = 15.0         # laser chroma near the core above that farther out
+    ambiguity: float = 0.75        # a second spot this strong (relative) makes it "multiple"
+    max_candidates: int = 30
+
+    def detect(self, image) -> LaserReading:
+        """The laser reading of one frame; raises PerceptionError for an unusable image."""
+        import cv2
+
+        rgb = as_rgb_uint8(image).astype(np.int16)
+        r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+        chroma = {"red": r - np.maximum(g, b), "green": g - np.maximum(r, b)}
+        y = (rgb.sum(axis=2) / 3.0).astype(np.float32)
+        k = 2 * self.max_radius + 1
+        disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
+        th = cv2.morphologyEx(cv2.GaussianBlur(y, (3, 3), 0), cv2.MORPH_TOPHAT, disc)
+        peaks = (th >= self.tophat_v) & (th >= cv2.dilate(th, np.ones((5, 5), np.uint8)))
+        ys, xs = np.nonzero(peaks)
+        order = np.argsort(-th[ys, xs])[: self.max_candidates]
+        spots: list[Spot] = []
+        for py, px in zip(ys[order], xs[order]):
+            if any(abs(s.x - px) <= 3 and abs(s.y - py) <= 3 for s in spots):
+                continue   # a plateau's second maximum
+            if rgb[max(0, py - 1):py + 2, max(0, px - 1):px + 2].min(axis=2).max() < self.core_min:
+                continue
+            if self._surround_contrast(y, px, py) < self.contrast:
+                continue
+            colour, glow = self._glow(chroma, px, py)
+            if glow < self.glow_min:
+                continue
+            # Centre: top-hat-weighted mean over the core (3 px around the peak).
+            y0, x0 = max(0, py - 3), max(0, px - 3)
+            win = th[y0:py + 4, x0:px + 4]
+            gy, gx = np.mgrid[y0:y0 + win.shape[0], x0:x0 + win.shape[1]]
+            w = np.maximum(win - 0.5 * th[py, px], 0) + 1e-6
+            cx, cy = float((gx * w).sum() / w.sum()), float((gy * w).sum() / w.sum())
+            area = int((win >= 0.5 * th[py, px]).sum())
+            spots.append(Spot(cx, cy, colour, float(th[py, px] + glow), area))
+        if not spots:
+            return LaserReading(NONE)
+        spots.sort(key=lambda s: -s.strength)
+        strong = tuple(s for s in spots if s.strength >= self.ambiguity * spots[0].strength)
+        if len(strong) > 1:
+            return LaserReading(MULTIPLE, strong)
+        return LaserReading(SPOT, (spots[0],))
+
+    def _surround_contrast(self, y: np.ndarray, px: int, py: int) -> float:
+        """Peak of ``y`` near (px, py) minus the ring quantile (best of two radii)."""
+        h, w = y.shape
+        peak = float(y[max(0, py - 1):py + 2, max(0, px - 1):px + 2].max())
+        ang = np.linspace(0.0, 2.0 * np.pi, 32, endpoint=False)
+        best = -np.inf
+        # Two radii: the outer one clears the largest core, the inner one keeps a spot near
+        # the edge of a brighter surface (whose ring would partly lie on that surface).
+        for rad in (4, self.max_radius + 1):
+            rx = np.clip(np.rint(px + rad * np.cos(ang)).astype(int), 0, w - 1)
+            ry = np.clip(np.rint(py + rad * np.sin(ang)).astype(int), 0, h - 1)
+            best = max(best, peak - float(np.quantile(y[ry, rx], self.ring_quantile)))
+        return best
+
+    @staticmethod
+    def _glow(chroma: dict, px: int, py: int) -> tuple[str, float]:
+        """The laser colour whose chroma rises most near (px, py), and by how much."""
+        h, w = next(iter(chroma.values())).shape
+        rad = 12
+        x0, x1 = max(0, px - rad), min(w, px + rad + 1)
+        y0, y1 = max(0, py - rad), min(h, py + rad + 1)
+        gy, gx = np.mgrid[y0:y1, x0:x1]
+        d2 = (gx - px) ** 2 + (gy - py) ** 2
+        near = (d2 >= 4) & (d2 <= 25)
+        far = (d2 >= 64) & (d2 <= 144)
+        best = ("red", -np.inf)
+        for colour, c in chroma.items():
+            patch = c[y0:y1, x0:x1]
+            if not near.any():
+                continue
+            rise = float(np.quantile(patch[near], 0.75))
+            rise -= float(np.median(patch[far])) if far.any() else 0.0
+            if rise > best[1]:
+                best = (colour, rise)
+        return best
+
+
+def object_at(labels: np.ndarray, x: float, y: float, radius: float = 2.5,
+              min_fraction: float = 0.5) -> int:
+    """The object label under a spot at (x, y) in an ``H×W`` integer label map (0 = background).
+
+    The majority non-background label inside the disc of ``radius`` px, provided it covers at
+    least ``min_fraction`` of the disc; else 0 (the spot is off any object).
+    """
+    labels = np.asarray(labels)
+    h, w = labels.shape
+    r = max(0.5, float(radius))
+    x0, x1 = max(0, int(np.floor(x - r))), min(w, int(np.ceil(x + r)) + 1)
+    y0, y1 = max(0, int(np.floor(y - r))), min(h, int(np.ceil(y + r)) + 1)
+    if x0 >= x1 or y0 >= y1:
+        return 0
+    yy, xx = np.mgrid[y0:y1, x0:x1]
+    inside = (xx - x) ** 2 + (yy - y) ** 2 <= r * r
+    if not inside.any():
+        inside = np.zeros_like(inside)
+        inside[min(max(int(round(y)) - y0, 0), y1 - y0 - 1),
+               min(max(int(round(x)) - x0, 0), x1 - x0 - 1)] = True
+    vals = labels[y0:y1, x0:x1][inside]
+    fg = vals[vals > 0]
+    if fg.size < min_fraction * vals.size:
+        return 0
+    counts = np.bincount(fg)
+    return int(counts.argmax())
+
+
+@dataclass
+class DwellSelector:
+    """Selects the object the spot dwells on, tolerating a wobbling hand.
+
+    Feed one observation per frame: the pointed object's name, or None (no spot, two spots,
+    spot on the background). A candidate object is *selected* when it has been observed in
+    ``dwell_frames`` frames with never more than ``tolerance`` consecutive frames elsewhere in
+    between; it is selected once per dwell (staying on it selects nothing new). ``attention``
+    lists the selections in order, without repeats.
+    """
+
+    dwell_frames: int = 5
+    tolerance: int = 2
+    attention: list = field(default_factory=list)
+    _candidate: object = None
+    _count: int = 0
+    _misses: int = 0
+    _selected: bool = False
+
+    def __post_init__(self):
+        if self.dwell_frames < 1 or self.tolerance < 0:
+            raise ValueError("dwell_frames must be ≥ 1 and tolerance ≥ 0")
+
+    def update(self, observed) -> object | None:
+        """Take one frame's observation; return the object selected by it, else None."""
+        if observed is not None and observed == self._candidate:
+            self._count += 1
+            self._misses = 0
+        else:
+            self._misses += 1
+            if self._misses > self.tolerance or self._candidate is None:
+                self._candidate = observed
+                self._count = 1 if observed is not None else 0
+                self._misses = 0
+                self._selected = False
+        if self._candidate is not None and not self._selected and self._count >= self.dwell_frames:
+            self._selected = True
+            if self._candidate not in self.attention:
+                self.attention.append(self._candidate)
+            return self._candidate
+        return None

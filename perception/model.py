@@ -1,0 +1,142 @@
+"""A small two-headed encoder–decoder: per-pixel object class and per-pixel functional part.
+
+Architecture (a compact U-Net; H, W divisible by 16)::
+
+    x (3×H×W) ─ enc1 (c) ─ pool ─ enc2 (2c) ─ pool ─ enc3 (4c) ─ pool ─ enc4 (6c) ─ pool ─ mid (8c)
+                  │                 │                 │                 │                 │
+    heads ◄─ dec1 (c) ◄─ up ── dec2 (2c) ◄─ up ── dec3 (4c) ◄─ up ── dec4 (6c) ◄─ up ───────┘
+
+Every block is two 3×3 convolutions with batch norm and ReLU; ``up`` is bilinear ×2 followed
+by concatenation with the encoder's skip. The bottleneck sees ``H/16 × W/16`` cells, so at
+128×160 one cell covers 16 px and the receptive field spans an object and its neighbours —
+enough context to tell a mug's handle from a knife's. Two 1×1 heads give logits for
+``1 + n_objects`` object classes and ``1 + n_parts`` part classes (index 0 = background, or
+an object's structure without a functional part).
+
+From those maps an object instance's label is the majority vote of the object head in its
+mask, and a part's confidence is the mean softmax probability of that part over the pixels
+where the part head predicts it (:mod:`perception.scene_builder`).
+
+The class and part names are not in this file: they are stored beside the weights
+(:func:`save` / :func:`load`), read from the rule base when the model is trained.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+import torch.nn.functional as F
+
+from intent.errors import PerceptionError
+
+WEIGHTS_FILE = "model.pt"
+META_FILE = "model.json"
+META_VERSION = 1
+
+
+@dataclass
+class ModelMeta:
+    """What the weights mean: names, input size, width and how they were trained."""
+
+    objects: list[str]                  # object class k+1 is objects[k]; 0 = background
+    parts: list[str]                    # part class k+1 is parts[k]; 0 = none
+    input_hw: tuple[int, int] = (128, 160)
+    width: int = 16
+    training: dict = field(default_factory=dict)
+    version: int = META_VERSION
+
+
+def _block(cin: int, cout: int) -> nn.Sequential:
+    return nn.Sequential(
+        nn.Conv2d(cin, cout, 3, padding=1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True),
+        nn.Conv2d(cout, cout, 3, padding=1, bias=False), nn.BatchNorm2d(cout), nn.ReLU(inplace=True))
+
+
+class PartSegNet(nn.Module):
+    """The network of the module docstring; ``forward(x)`` → (object logits, part logits)."""
+
+    def __init__(self, n_objects: int, n_parts: int, width: int = 16):
+        super().__init__()
+        c = width
+        chans = (c, 2 * c, 4 * c, 6 * c, 8 * c)
+        self.enc = nn.ModuleList()
+        cin = 3
+        for ch in chans:
+            self.enc.append(_block(cin, ch))
+            cin = ch
+        self.dec = nn.ModuleList()
+        for skip, ch in zip(reversed(chans[:-1]), reversed(chans[:-1])):
+            self.dec.append(_block(cin + skip, ch))
+            cin = ch
+        self.object_head = nn.Conv2d(c, 1 + n_objects, 1)
+        self.part_head = nn.Conv2d(c, 1 + n_parts, 1)
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        skips = []
+        for i, block in enumerate(self.enc):
+            x = block(x)
+            if i < len(self.enc) - 1:
+                skips.append(x)
+                x = F.max_pool2d(x, 2)
+        for block, skip in zip(self.dec, reversed(skips)):
+            x = F.interpolate(x, size=skip.shape[-2:], mode="bilinear", align_corners=False)
+            x = block(torch.cat([x, skip], dim=1))
+        return self.object_head(x), self.part_head(x)
+
+
+def to_tensor(images: np.ndarray) -> torch.Tensor:
+    """``N×H×W×3`` uint8 → ``N×3×H×W`` float in [−1, 1]."""
+    t = torch.from_numpy(np.ascontiguousarray(images)).permute(0, 3, 1, 2).float()
+    return t.div_(127.5).sub_(1.0)
+
+
+def build(meta: ModelMeta) -> PartSegNet:
+    return PartSegNet(len(meta.objects), len(meta.parts), meta.width)
+
+
+def save(net: PartSegNet, meta: ModelMeta, directory) -> Path:
+    """Write the weights (float16, to stay small) and their meta JSON into ``directory``."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    state = {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}
+    tmp = directory / (WEIGHTS_FILE + ".tmp")
+    torch.save(state, tmp)
+    tmp.replace(directory / WEIGHTS_FILE)
+    meta_d = asdict(meta)
+    meta_d["input_hw"] = list(meta.input_hw)
+    (directory / META_FILE).write_text(json.dumps(meta_d, indent=2) + "\n")
+    return directory
+
+
+def load(directory) -> tuple[PartSegNet, ModelMeta]:
+    """Read weights and meta from ``directory``; PerceptionError if missing or unreadable."""
+    directory = Path(directory)
+    meta_path, weights_path = directory / META_FILE, directory / WEIGHTS_FILE
+    if not meta_path.is_file() or not weights_path.is_file():
+        raise PerceptionError(f"{directory}: no trained perception model "
+                              f"(need {META_FILE} and {WEIGHTS_FILE}; run `intent train-perception`)")
+    try:
+        d = json.loads(meta_path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise PerceptionError(f"{meta_path}: unreadable model meta ({exc})") from exc
+    if not isinstance(d, dict) or d.get("version") != META_VERSION:
+        raise PerceptionError(f"{meta_path}: not a version-{META_VERSION} perception model meta")
+    for key in ("objects", "parts"):
+        if not isinstance(d.get(key), list) or not all(isinstance(n, str) for n in d[key]):
+            raise PerceptionError(f"{meta_path}: field '{key}' must be a list of names")
+    meta = ModelMeta(objects=d["objects"], parts=d["parts"],
+                     input_hw=tuple(d.get("input_hw", (128, 160))), width=int(d.get("width", 16)),
+                     training=d.get("training", {}))
+    net = build(meta)
+    try:
+        state = torch.load(weights_path, map_location="cpu", weights_only=True)
+        net.load_state_dict({k: v.float() if v.is_floating_point() else v
+                             for k, v in state.items()})
+    except Exception as exc:  # torch raises many types for a bad file
+        raise PerceptionError(f"{weights_path}: weights do not match {META_FILE} ({exc})") from exc
+    net.eval()
+    return net, meta

@@ -1,0 +1,81 @@
+"""Running the trained network on camera frames: per-pixel object and part probabilities."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from perception.frames import as_rgb_uint8
+from perception.labels import LabelSpace
+
+#: The weights shipped with the package (written by ``intent train-perception``).
+DEFAULT_WEIGHTS = Path(__file__).resolve().parent / "weights"
+
+
+@dataclass
+class Prediction:
+    """Network output at the frame's own size."""
+
+    object_prob: np.ndarray   # H×W×(1+n_objects) softmax
+    part_prob: np.ndarray     # H×W×(1+n_parts) softmax
+
+    @property
+    def objects(self) -> np.ndarray:
+        """H×W object class (argmax; 0 = background)."""
+        return self.object_prob.argmax(axis=2).astype(np.uint8)
+
+    @property
+    def parts(self) -> np.ndarray:
+        """H×W part class (argmax; 0 = no functional part)."""
+        return self.part_prob.argmax(axis=2).astype(np.uint8)
+
+
+class Predictor:
+    """Loads the weights once; ``predict(frame)`` runs the network on one RGB frame.
+
+    A frame of another size than the network was trained on is resized to it, and the
+    probability maps are resized back, so callers always work in frame pixels.
+    """
+
+    def __init__(self, weights_dir=None, threads: int = 2):
+        import torch
+
+        from perception import model as model_mod
+
+        torch.set_num_threads(max(1, int(threads)))
+        self.net, self.meta = model_mod.load(weights_dir or DEFAULT_WEIGHTS)
+        self.labels = LabelSpace(tuple(self.meta.objects), tuple(self.meta.parts))
+        self._torch = torch
+        self._to_tensor = model_mod.to_tensor
+
+    @classmethod
+    def from_net(cls, net, labels: LabelSpace, input_hw: tuple[int, int]) -> "Predictor":
+        """Wrap an in-memory network (training's validation, tests)."""
+        import torch
+
+        from perception import model as model_mod
+
+        self = cls.__new__(cls)
+        self.net = net
+        self.meta = model_mod.ModelMeta(list(labels.objects), list(labels.parts), tuple(input_hw))
+        self.labels = labels
+        self._torch = torch
+        self._to_tensor = model_mod.to_tensor
+        return self
+
+    def predict(self, image) -> Prediction:
+        import cv2
+
+        rgb = as_rgb_uint8(image)
+        h, w = rgb.shape[:2]
+        th, tw = self.meta.input_hw
+        x = rgb if (h, w) == (th, tw) else cv2.resize(rgb, (tw, th), interpolation=cv2.INTER_AREA)
+        with self._torch.inference_mode():
+            lo, lp = self.net(self._to_tensor(x[None]))
+            po = self._torch.softmax(lo[0], 0).permute(1, 2, 0).numpy()
+            pp = self._torch.softmax(lp[0], 0).permute(1, 2, 0).numpy()
+        if (h, w) != (th, tw):
+            po = cv2.resize(po, (w, h), interpolation=cv2.INTER_LINEAR)
+            pp = cv2.resize(pp, (w, h), interpolation=cv2.INTER_LINEAR)
+        return Prediction(np.ascontiguousarray(po), np.ascontiguousarray(pp))

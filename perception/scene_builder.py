@@ -1,0 +1,91 @@
+"""From network maps and laser spots to object instances and the scene JSON of SPEC §8.
+
+Instance at a spot. The class ``c`` under the spot is the majority object class in the disc
+of the spot's core (:func:`perception.laser.object_at`); the instance mask ``M`` is the
+connected region of pixels of class ``c`` that overlaps that disc most (objects of one class
+elsewhere in the frame are other instances). The object's confidence is the mean softmax
+probability of ``c`` over ``M``.
+
+Parts. For each part class ``p``, ``R_p = M ∩ {argmax part = p}``; a part with at least
+``min_part_px`` pixels (and ``min_part_fraction`` of ``M``) is reported, with confidence
+``mean_{R_p} softmax_p`` — the mean part probability over its predicted region. When the
+ontology's default parts of the object are given (``allowed_parts``), parts outside them are
+dropped: the rule base knows no affordance for them on that object.
+
+Scene JSON: ``{"objects": [{"name", "confidence", "parts": {part: confidence}}]}`` in
+attention order (the order the laser dwelled on the objects).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from perception.labels import LabelSpace
+from perception.laser import object_at
+
+
+@dataclass
+class ObjectInstance:
+    """One attended object as the camera saw it."""
+
+    name: str
+    confidence: float
+    parts: dict[str, float]
+    mask: np.ndarray = field(repr=False)
+    box: tuple[int, int, int, int] = (0, 0, 0, 0)    # x0, y0, x1, y1 (exclusive)
+
+    def to_dict(self, digits: int = 3) -> dict:
+        return {"name": self.name, "confidence": round(float(self.confidence), digits),
+                "parts": {p: round(float(c), digits) for p, c in self.parts.items()}}
+
+
+@dataclass(frozen=True)
+class InstanceRules:
+    """Thresholds of :func:`instance_at` (pixels are frame pixels)."""
+
+    spot_radius: float = 2.5
+    min_part_px: int = 4
+    min_part_fraction: float = 0.02
+
+
+def instance_at(prediction, x: float, y: float, labels: LabelSpace,
+                allowed_parts=None, rules: InstanceRules = InstanceRules()) -> ObjectInstance | None:
+    """The object instance under the spot at (x, y), or None if the spot is on background."""
+    import cv2
+
+    classes = prediction.objects
+    c = object_at(classes, x, y, rules.spot_radius)
+    if c == 0:
+        return None
+    n, comp = cv2.connectedComponents((classes == c).astype(np.uint8), connectivity=8)
+    h, w = classes.shape
+    r = int(np.ceil(rules.spot_radius))
+    y0, y1 = max(0, int(y) - r), min(h, int(y) + r + 2)
+    x0, x1 = max(0, int(x) - r), min(w, int(x) + r + 2)
+    under = comp[y0:y1, x0:x1]
+    under = under[under > 0]
+    if under.size == 0:
+        return None
+    mask = comp == np.bincount(under).argmax()
+    name = labels.object_name(c)
+    confidence = float(prediction.object_prob[..., c][mask].mean())
+    parts: dict[str, float] = {}
+    part_classes = prediction.parts
+    area = int(mask.sum())
+    allowed = None if allowed_parts is None else set(allowed_parts(name))
+    for p, part in enumerate(labels.parts, start=1):
+        if allowed is not None and part not in allowed:
+            continue
+        region = mask & (part_classes == p)
+        k = int(region.sum())
+        if k >= rules.min_part_px and k >= rules.min_part_fraction * area:
+            parts[part] = float(prediction.part_prob[..., p][region].mean())
+    ys, xs = np.nonzero(mask)
+    box = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
+    return ObjectInstance(name, confidence, parts, mask, box)
+
+
+def scene_dict(instances) -> dict:
+    """SPEC §8 scene JSON of instances already in attention order."""
+    return {"objects": [inst.to_dict() for inst in instances]}

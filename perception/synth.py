@@ -1,0 +1,343 @@
+"""Synthetic training and evaluation scenes rendered from the robot's MuJoCo world.
+
+A *scene* is one world (:func:`robot.world.build_world`, without the arm) holding the work
+table and a few objects at seeded placements; a *view* is one rendering of it from a
+jittered ``user_view`` camera under random light and colours. MuJoCo's segmentation
+rendering gives, per pixel, the geom id; the world maps geom ids to ``(object, part)``, so
+every pixel's object and functional-part label is exact. A laser spot
+(:mod:`perception.spot`) is composited on top: on a visible object, off any object, or
+absent. Sensor noise comes last, so it also touches the spot.
+
+Everything is a function of the seed: the same seed gives the same pixels.
+
+Randomised per view: camera position (±4 cm), look-at point (±5 cm), roll and field of
+view (36–48°); light intensities and directions, headlight ambient and specular; colours (per object: the asset's colours with
+hue/brightness jitter, one random colour for the whole object, or a random colour per part;
+table top and floor random); Gaussian sensor noise, brightness and contrast.
+"""
+from __future__ import annotations
+
+import colorsys
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from perception.labels import LabelSpace
+from perception.spot import SpotStyle, draw_spot
+
+CAMERA = "user_view"
+
+
+@dataclass(frozen=True)
+class SynthConfig:
+    """What the generator draws: frame size, objects per scene, spot frequencies."""
+
+    height: int = 192
+    width: int = 240
+    camera: str = CAMERA
+    min_objects: int = 2            # movable objects besides the work table
+    max_objects: int = 5
+    views_per_scene: int = 3        # renderings of one built world (cheaper than rebuilding)
+    p_no_spot: float = 0.08
+    p_background_spot: float = 0.08
+    min_target_px: int = 25         # a visible object covers at least this many pixels
+    fovy: tuple[float, float] = (36.0, 48.0)
+    spot_core_px: tuple[float, float] = (1.8, 3.2)   # laser core radius range (pixels)
+
+    @property
+    def spot_scale(self) -> float:
+        """Wobble sizes are designed for a 240 px wide frame."""
+        return self.width / 240.0
+
+
+@dataclass
+class View:
+    """One labelled rendering: RGB, per-pixel object/part class, and the laser ground truth."""
+
+    rgb: np.ndarray                   # H×W×3 uint8, spot and noise included
+    clean: np.ndarray                 # H×W×3 uint8 before the spot and noise
+    objects: np.ndarray               # H×W uint8 object class (0 = background)
+    parts: np.ndarray                 # H×W uint8 part class (0 = none)
+    scene_objects: tuple[str, ...]    # what the world holds (the table included)
+    spot: tuple[float, float] | None = None   # (x, y) of the drawn spot
+    spot_style: SpotStyle | None = None
+    pointed: str | None = None        # the object under the spot (None: no spot / background)
+    seed: int = 0
+    noise_sigma: float = 0.0
+    meta: dict = field(default_factory=dict)
+
+
+class SceneRenderer:
+    """Renders labelled views of one world; owns an offscreen MuJoCo renderer (close it)."""
+
+    def __init__(self, world, labels: LabelSpace, config: SynthConfig):
+        import mujoco
+
+        self.world, self.labels, self.config = world, labels, config
+        model = world.model
+        if config.camera not in world.camera_names:
+            from intent.errors import PerceptionError
+            raise PerceptionError(f"the world has no camera '{config.camera}' "
+                                  f"(has {', '.join(world.camera_names)})")
+        self._renderer = mujoco.Renderer(model, config.height, config.width)
+        # geom id → (object class, part class), as lookup tables for the segmentation ids.
+        self._geom_object = np.zeros(model.ngeom + 1, np.uint8)
+        self._geom_part = np.zeros(model.ngeom + 1, np.uint8)
+        self._object_geoms: dict[str, list[int]] = {}
+        for gid in range(model.ngeom):
+            label = world.geom_label(gid)
+            if label is None:
+                continue
+            obj, part = label
+            if obj not in labels.objects:
+                continue  # an asset the model was not trained on: background to it
+            self._geom_object[gid] = labels.object_index(obj)
+            self._geom_part[gid] = labels.part_index(part) if part in labels.parts else 0
+            self._object_geoms.setdefault(obj, []).append(gid)
+        cam = model.camera(config.camera).id
+        self._cam = cam
+        self._cam0 = (model.cam_pos[cam].copy(), model.cam_quat[cam].copy(), float(model.cam_fovy[cam]))
+        self._rgba0 = model.geom_rgba.copy()
+        self._light0 = (model.light_diffuse.copy(), model.light_dir.copy(), model.light_pos.copy())
+        self._ambient0 = model.vis.headlight.ambient.copy()
+        self._floor = [g for g in range(model.ngeom) if model.geom(g).name == "floor"]
+        self._table = [g for g in range(model.ngeom)
+                       if world.geom_label(g) is None and "/" in model.geom(g).name]
+
+    def close(self) -> None:
+        self._renderer.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # --- randomisation ------------------------------------------------------------------
+    def _randomise(self, rng: np.random.Generator) -> None:
+        import mujoco
+
+        model, cfg = self.world.model, self.config
+        pos0, quat0, _ = self._cam0
+        # Camera: move the eye, then re-aim at a jittered point on the table.
+        rot0 = np.zeros(9)
+        mujoco.mju_quat2Mat(rot0, quat0)
+        rot0 = rot0.reshape(3, 3)
+        forward0 = -rot0[:, 2]
+        # the original aim: where the optical axis meets the table-top height
+        z_top = float(self.world.table_top_z)
+        t_hit = (z_top - pos0[2]) / forward0[2] if abs(forward0[2]) > 1e-6 else 1.0
+        target = pos0 + t_hit * forward0 + np.r_[rng.normal(0, 0.05, 2), 0.0]
+        eye = pos0 + rng.normal(0, 0.04, 3)
+        model.cam_pos[self._cam] = eye
+        model.cam_quat[self._cam] = _look_at_quat(eye, target, rng.normal(0, 0.03))
+        model.cam_fovy[self._cam] = rng.uniform(*cfg.fovy)
+        # Light.
+        diffuse0, dir0, lpos0 = self._light0
+        model.light_diffuse[:] = diffuse0 * rng.uniform(0.45, 1.15, (len(diffuse0), 1))
+        model.light_dir[:] = dir0 + rng.normal(0, 0.25, dir0.shape)
+        model.light_pos[:] = lpos0 + rng.normal(0, 0.3, lpos0.shape)
+        model.vis.headlight.ambient[:] = np.clip(self._ambient0 + rng.uniform(-0.05, 0.25), 0, 1)
+        # The headlight sits at the camera, so its highlights face the camera on every object;
+        # MuJoCo's default (0.5) makes each object's highlight a white dot, brighter than a
+        # real room's diffuse light would.
+        model.vis.headlight.specular[:] = rng.uniform(0.0, 0.25)
+        # Colours.
+        rgba = self._rgba0.copy()
+        for gids in self._object_geoms.values():
+            mode = rng.choice(3, p=(0.5, 0.3, 0.2))
+            if mode == 0:      # the asset's colours, jittered together
+                dh, ds, dv = rng.normal(0, 0.06), rng.normal(0, 0.15), rng.normal(0, 0.15)
+                for g in gids:
+                    rgba[g, :3] = _jitter_hsv(rgba[g, :3], dh, ds, dv)
+            elif mode == 1:    # one colour for the whole object
+                c = _random_colour(rng)
+                rgba[gids, :3] = c
+            else:              # a colour per part (class-wise)
+                by_part: dict[int, np.ndarray] = {}
+                for g in gids:
+                    p = int(self._geom_part[g])
+                    if p not in by_part:
+                        by_part[p] = _random_colour(rng)
+                    rgba[g, :3] = by_part[p]
+        for g in self._floor:
+            rgba[g, :3] = _random_colour(rng, v=(0.3, 0.8))
+        table_colour = _random_colour(rng, s=(0.0, 0.5), v=(0.4, 0.9))
+        table_geoms = list(self._table) + self._object_geoms.get("table", [])
+        for g in table_geoms:
+            if self._geom_part[g] or g in self._table:
+                rgba[g, :3] = table_colour
+        model.geom_rgba[:] = rgba
+
+    # --- rendering ----------------------------------------------------------------------
+    def render_clean(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(RGB, object classes, part classes) of one randomised view, no spot, no noise."""
+        import mujoco
+
+        self._randomise(rng)
+        r = self._renderer
+        r.update_scene(self.world.data, self.config.camera)
+        rgb = r.render().copy()
+        r.enable_segmentation_rendering()
+        try:
+            r.update_scene(self.world.data, self.config.camera)
+            seg = r.render()
+        finally:
+            r.disable_segmentation_rendering()
+        ids, kinds = seg[..., 0], seg[..., 1]
+        is_geom = (kinds == mujoco.mjtObj.mjOBJ_GEOM) & (ids >= 0)
+        gid = np.where(is_geom, ids, self.world.model.ngeom)   # the extra slot maps to 0
+        return rgb, self._geom_object[gid], self._geom_part[gid]
+
+    def render_view(self, rng: np.random.Generator, seed: int = 0) -> View:
+        """A randomised view with a laser spot drawn per :class:`SynthConfig`, plus noise."""
+        rgb, obj, part = self.render_clean(rng)
+        view = View(rgb=rgb, clean=rgb, objects=obj, parts=part,
+                    scene_objects=tuple(self.world.objects), seed=seed)
+        u = rng.random()
+        if u < self.config.p_no_spot:
+            pass
+        elif u < self.config.p_no_spot + self.config.p_background_spot:
+            place_spot(view, rng, self.labels, self.config, on_object=False)
+        else:
+            place_spot(view, rng, self.labels, self.config, on_object=True)
+        view.noise_sigma = float(rng.uniform(0.0, 6.0))
+        view.rgb = add_sensor_noise(view.rgb, rng, view.noise_sigma)
+        return view
+
+
+def place_spot(view: View, rng: np.random.Generator, labels: LabelSpace, config: SynthConfig,
+               on_object: bool, target: str | None = None) -> None:
+    """Choose a spot position (on a visible object, or on background) and draw it on ``view``.
+
+    On an object, the spot lands inside the object's mask eroded by the spot's core radius,
+    so the whole core lies on it; ``target`` names the object (default: a random visible one).
+    If nothing qualifies the view keeps no spot.
+    """
+    import cv2
+
+    style = SpotStyle.random(rng, config.spot_core_px)
+    margin = int(np.ceil(style.core_radius)) + 1
+    kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1, 2 * margin + 1))
+    if on_object:
+        counts = np.bincount(view.objects.ravel(), minlength=len(labels.objects) + 1)
+        visible = [k for k in range(1, len(counts)) if counts[k] >= config.min_target_px]
+        if target is not None:
+            visible = [k for k in visible if labels.object_name(k) == target]
+        rng.shuffle(visible)
+        for k in visible:
+            mask = cv2.erode((view.objects == k).astype(np.uint8), kernel)
+            ys, xs = np.nonzero(mask)
+            if len(xs):
+                i = rng.integers(len(xs))
+                centre = (xs[i] + rng.uniform(-0.4, 0.4), ys[i] + rng.uniform(-0.4, 0.4))
+                view.spot, view.spot_style, view.pointed = centre, style, labels.object_name(k)
+                view.rgb = draw_spot(view.rgb, centre, style)
+                return
+        return
+    # Off any object: background pixels far enough from every object that the core misses it.
+    fg = (view.objects > 0).astype(np.uint8)
+    bg = cv2.erode(1 - fg, kernel)
+    h, w = bg.shape
+    bg[:margin + 2], bg[h - margin - 2:], bg[:, :margin + 2], bg[:, w - margin - 2:] = 0, 0, 0, 0
+    ys, xs = np.nonzero(bg)
+    if len(xs):
+        i = rng.integers(len(xs))
+        centre = (float(xs[i]), float(ys[i]))
+        view.spot, view.spot_style, view.pointed = centre, style, None
+        view.rgb = draw_spot(view.rgb, centre, style)
+
+
+def add_sensor_noise(rgb: np.ndarray, rng: np.random.Generator, sigma: float) -> np.ndarray:
+    """Gaussian pixel noise of ``sigma`` (0–255 units) with a small gain/offset jitter."""
+    gain = rng.uniform(0.85, 1.15)
+    offset = rng.uniform(-12, 12)
+    noisy = rgb.astype(np.float32) * gain + offset + rng.normal(0, sigma, rgb.shape)
+    return np.clip(noisy, 0, 255).astype(np.uint8)
+
+
+def random_objects(rng: np.random.Generator, labels: LabelSpace, config: SynthConfig,
+                   fixed: tuple[str, ...] = ()) -> tuple[str, ...]:
+    """The objects of one scene: the ``fixed`` ones (e.g. the work table) plus a random few."""
+    pool = [o for o in labels.objects if o not in fixed]
+    k = int(rng.integers(config.min_objects, config.max_objects + 1))
+    chosen = rng.choice(len(pool), size=min(k, len(pool)), replace=False)
+    return tuple(fixed) + tuple(pool[i] for i in sorted(chosen))
+
+
+def fixed_objects(labels: LabelSpace) -> tuple[str, ...]:
+    """Objects every scene holds: those the world builds whatever is asked (the work table)."""
+    from robot.world import available_objects
+
+    catalogue = available_objects()
+    return tuple(o for o in labels.objects if o in catalogue and catalogue[o].placement == "fixed")
+
+
+def render_scenes(seeds, labels: LabelSpace, config: SynthConfig = SynthConfig(),
+                  progress=None):
+    """Yield :class:`View` s: ``config.views_per_scene`` per seed, each scene its own world.
+
+    A seed fixes the objects, their placements and every random choice of its views.
+    """
+    from robot.world import build_world
+
+    fixed = fixed_objects(labels)
+    for n, seed in enumerate(seeds):
+        rng = np.random.default_rng([int(seed), 7])
+        objects = random_objects(rng, labels, config, fixed)
+        world = _build(build_world, objects, int(seed), len(fixed))
+        with SceneRenderer(world, labels, config) as renderer:
+            for v in range(config.views_per_scene):
+                yield renderer.render_view(rng, seed=int(seed))
+        if progress is not None:
+            progress(n + 1)
+
+
+def _build(build_world, objects: tuple[str, ...], seed: int, n_fixed: int):
+    """Build the world; if the table has no room for them all, drop objects from the end.
+
+    (The world builder's placement sampler refuses a crowded table; fewer objects is the
+    deterministic answer, so a seed still names exactly one scene.)
+    """
+    from intent.errors import RobotError
+
+    while True:
+        try:
+            return build_world(objects, seed=seed, arm=False)
+        except RobotError:
+            if len(objects) <= n_fixed + 1:
+                raise
+            objects = objects[:-1]
+
+
+# --- colour helpers ------------------------------------------------------------------------
+
+def _jitter_hsv(rgb, dh: float, ds: float, dv: float) -> np.ndarray:
+    h, s, v = colorsys.rgb_to_hsv(*np.clip(rgb, 0, 1))
+    return np.array(colorsys.hsv_to_rgb((h + dh) % 1.0, float(np.clip(s + ds, 0, 1)),
+                                        float(np.clip(v + dv, 0.05, 1))))
+
+
+def _random_colour(rng: np.random.Generator, s=(0.0, 1.0), v=(0.15, 0.95)) -> np.ndarray:
+    return np.array(colorsys.hsv_to_rgb(rng.random(), rng.uniform(*s), rng.uniform(*v)))
+
+
+def _look_at_quat(eye, target, roll: float = 0.0) -> np.ndarray:
+    """Quaternion of a MuJoCo camera at ``eye`` looking at ``target`` (world z up), rolled.
+
+    A MuJoCo camera looks along its −z axis with +y up: the rotation's columns are
+    (right, up, −forward).
+    """
+    import mujoco
+
+    forward = np.asarray(target, float) - np.asarray(eye, float)
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= max(np.linalg.norm(right), 1e-9)
+    up = np.cross(right, forward)
+    c, s = np.cos(roll), np.sin(roll)
+    right, up = c * right + s * up, -s * right + c * up
+    mat = np.column_stack([right, up, -forward])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, mat.flatten())
+    return quat

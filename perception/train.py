@@ -1,0 +1,196 @@
+"""Training the two-headed segmentation network on rendered scenes.
+
+Data: ``n`` labelled views rendered by :func:`perception.synth.render_scenes` from the
+training seed range (:mod:`perception.seeds`), laser spots included so the network learns to
+look through them. Each step takes a random ``crop``-sized window of each view (the network
+is fully convolutional, so it runs on whole frames at inference) and flips half of them left
+to right.
+
+Loss: the sum of two pixel-wise cross-entropies, object head and part head, each with class
+weights ``w_c = (f_c / max f)^(−1/2)`` from the class frequencies ``f_c`` of the training
+labels (clipped to [1, 20]), so that thin parts (a knife's blade, a remote's buttons) are
+not drowned by the table and the background.
+
+Optimiser: AdamW with a one-cycle learning-rate schedule. Threads are capped (``threads``,
+default 2) and a wall-clock ``time_limit_s`` ends training early with what it has, so a run
+on the shared machine stays bounded.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from perception.labels import LabelSpace
+from perception.seeds import training_seeds
+from perception.synth import SynthConfig, render_scenes
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    n: int = 2000                   # views rendered (n / views_per_scene scenes)
+    epochs: int = 8
+    batch: int = 16
+    lr: float = 3e-3
+    weight_decay: float = 1e-4
+    seed: int = 0
+    threads: int = 2
+    width: int = 12
+    crop: tuple[int, int] = (128, 160)
+    time_limit_s: float = 1200.0
+
+
+@dataclass
+class Dataset:
+    images: np.ndarray      # N×H×W×3 uint8
+    objects: np.ndarray     # N×H×W uint8
+    parts: np.ndarray       # N×H×W uint8
+
+
+def render_dataset(n: int, seed: int, labels: LabelSpace, synth: SynthConfig,
+                   progress=None) -> Dataset:
+    """``n`` training views (from the training seed range of ``seed``)."""
+    scenes = -(-n // synth.views_per_scene)
+    images = np.empty((n, synth.height, synth.width, 3), np.uint8)
+    objects = np.empty((n, synth.height, synth.width), np.uint8)
+    parts = np.empty((n, synth.height, synth.width), np.uint8)
+    for i, view in enumerate(render_scenes(training_seeds(seed, scenes), labels, synth)):
+        if i >= n:
+            break
+        images[i], objects[i], parts[i] = view.rgb, view.objects, view.parts
+        if progress is not None and (i + 1) % 50 == 0:
+            progress(f"rendered {i + 1}/{n} views")
+    return Dataset(images, objects, parts)
+
+
+def class_weights(labels: np.ndarray, n_classes: int) -> np.ndarray:
+    """``(f_c / max f)^(−1/2)`` clipped to [1, 20]; classes never seen get weight 1."""
+    counts = np.bincount(labels.ravel(), minlength=n_classes).astype(np.float64)
+    freq = counts / counts.sum()
+    w = np.ones(n_classes)
+    seen = freq > 0
+    w[seen] = np.clip((freq[seen] / freq.max()) ** -0.5, 1.0, 20.0)
+    return w.astype(np.float32)
+
+
+def _batches(data: Dataset, rng: np.random.Generator, batch: int, crop: tuple[int, int]):
+    n, h, w = data.objects.shape
+    ch, cw = min(crop[0], h), min(crop[1], w)
+    order = rng.permutation(n)
+    for start in range(0, n - batch + 1 if n >= batch else 1, batch):
+        idx = order[start:start + batch]
+        ys = rng.integers(0, h - ch + 1, len(idx))
+        xs = rng.integers(0, w - cw + 1, len(idx))
+        flip = rng.random(len(idx)) < 0.5
+        img = np.empty((len(idx), ch, cw, 3), np.uint8)
+        obj = np.empty((len(idx), ch, cw), np.uint8)
+        prt = np.empty((len(idx), ch, cw), np.uint8)
+        for j, (k, y, x, f) in enumerate(zip(idx, ys, xs, flip)):
+            sl = (k, slice(y, y + ch), slice(x, x + cw))
+            a, b, c = data.images[sl], data.objects[sl], data.parts[sl]
+            if f:
+                a, b, c = a[:, ::-1], b[:, ::-1], c[:, ::-1]
+            img[j], obj[j], prt[j] = a, b, c
+        yield img, obj, prt
+
+
+def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
+          synth: SynthConfig | None = None, progress=print, validation: Dataset | None = None):
+    """Train on ``data``, save weights and meta to ``out_dir``; return the training summary."""
+    import torch
+    import torch.nn.functional as F
+
+    from perception import model as model_mod
+
+    torch.set_num_threads(max(1, int(config.threads)))
+    torch.manual_seed(config.seed)
+    rng = np.random.default_rng(config.seed)
+    meta = model_mod.ModelMeta(objects=list(labels.objects), parts=list(labels.parts),
+                               input_hw=(data.objects.shape[1], data.objects.shape[2]),
+                               width=config.width)
+    net = model_mod.build(meta)
+    w_obj = torch.from_numpy(class_weights(data.objects, len(labels.objects) + 1))
+    w_part = torch.from_numpy(class_weights(data.parts, len(labels.parts) + 1))
+    steps_per_epoch = max(1, len(data.objects) // config.batch)
+    opt = torch.optim.AdamW(net.parameters(), lr=config.lr, weight_decay=config.weight_decay)
+    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=config.lr,
+                                                total_steps=steps_per_epoch * config.epochs,
+                                                pct_start=0.15)
+    t0 = time.monotonic()
+    history = []
+    stopped_early = False
+    for epoch in range(config.epochs):
+        net.train()
+        total, steps = 0.0, 0
+        for img, obj, prt in _batches(data, rng, config.batch, config.crop):
+            x = model_mod.to_tensor(img)
+            lo, lp = net(x)
+            loss = (F.cross_entropy(lo, torch.from_numpy(obj).long(), weight=w_obj)
+                    + F.cross_entropy(lp, torch.from_numpy(prt).long(), weight=w_part))
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            if sched.last_epoch < sched.total_steps - 1:
+                sched.step()
+            total += float(loss.detach())
+            steps += 1
+            if time.monotonic() - t0 > config.time_limit_s:
+                stopped_early = True
+                break
+        entry = {"epoch": epoch + 1, "loss": total / max(steps, 1),
+                 "elapsed_s": round(time.monotonic() - t0, 1)}
+        if validation is not None:
+            from perception.evaluate import pixel_scores
+            net.eval()
+            entry.update(pixel_scores(net, validation, labels))
+        history.append(entry)
+        progress(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                          for k, v in entry.items()))
+        if stopped_early:
+            progress(f"time limit {config.time_limit_s:.0f} s reached: stopping")
+            break
+    net.eval()
+    meta.training = {"config": {**asdict(config), "crop": list(config.crop)},
+                     "synth": asdict(synth) if synth is not None else None,
+                     "train_seed_range": None, "history": history,
+                     "stopped_early": stopped_early,
+                     "seconds": round(time.monotonic() - t0, 1)}
+    if synth is not None:
+        meta.training["synth"]["fovy"] = list(synth.fovy)
+        meta.training["synth"]["spot_core_px"] = list(synth.spot_core_px)
+        scenes = -(-config.n // synth.views_per_scene)
+        seeds = training_seeds(config.seed, scenes)
+        meta.training["train_seed_range"] = [seeds.start, seeds.stop]
+    model_mod.save(net, meta, out_dir)
+    return {"history": history, "seconds": meta.training["seconds"],
+            "stopped_early": stopped_early, "out": str(out_dir)}
+
+
+def load_or_render(cache, n: int, seed: int, labels: LabelSpace, synth: SynthConfig,
+                   progress=None) -> Dataset:
+    """The training views, from ``cache`` (an .npz) when it holds exactly this request.
+
+    The cache records ``n``, ``seed``, the label names and the synth settings; any
+    difference re-renders (and overwrites the cache), so a stale cache cannot leak in.
+    """
+    import json
+    from pathlib import Path
+
+    key = json.dumps({"n": n, "seed": seed, "objects": labels.objects, "parts": labels.parts,
+                      "synth": {**asdict(synth), "fovy": list(synth.fovy),
+                                "spot_core_px": list(synth.spot_core_px)}}, sort_keys=True)
+    if cache is not None and Path(cache).is_file():
+        with np.load(cache, allow_pickle=False) as z:
+            if str(z["key"]) == key:
+                if progress:
+                    progress(f"using cached views {cache}")
+                return Dataset(z["images"], z["objects"], z["parts"])
+    data = render_dataset(n, seed, labels, synth, progress)
+    if cache is not None:
+        Path(cache).parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(str(cache) + ".tmp.npz")
+        np.savez(tmp, key=np.array(key), images=data.images, objects=data.objects,
+                 parts=data.parts)
+        tmp.replace(cache)
+    return data
