@@ -230,3 +230,17 @@ def test_sigkill_during_writes_leaves_the_old_or_the_new_complete_profile(tmp_pa
     # temporaries of killed writers are cleared by the next write
     Profile.open(path).record("knife", PRIORS, "use")
     assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")] == []
+
+
+def test_habits_and_profiles_import_nothing_heavy():
+    code = ("import sys, intent.profile, intent.habits; "
+            "print(','.join(m for m in ('problog', 'pysdd', 'torch', 'mujoco', 'cv2', 'numpy') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""
+
+
+def test_unreadable_or_odd_paths_are_profile_errors(tmp_path):
+    (tmp_path / "adir").mkdir()
+    with pytest.raises(ProfileError, match="cannot read"):
+        Profile.open(tmp_path / "adir")
