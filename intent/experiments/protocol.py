@@ -136,7 +136,11 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
         kb.check_records(subject.records)
         groups: dict[Group, GroupRun] = {}
         train_steps: list[Record] = []
-        for group, records in by_group(subject.records).items():
+        grouped = by_group(subject.records)
+        if subject.truth is not None:        # the generator's (the paper's) group order
+            order = [g for g in subject.truth if g in grouped]
+            grouped = {g: grouped[g] for g in order + [g for g in grouped if g not in order]}
+        for group, records in grouped.items():
             know = kb.group(group)
             train, test = split(records, test_size)
             if subject.truth is not None and group in subject.truth:

@@ -200,7 +200,10 @@ def timesteps_experiment(ctx: Context) -> dict:
     variants = learning_variants(ctx)
     variants += [(name, method, base) for name, method in standard_methods().items()
                  if name in ("frequency", "oracle")]
-    per_subject = [{"subject": run.name, "single": {}, "multi": {}, "all": {}}
+    # A step past a group's training records means "after all of them" (see train_sizes).
+    per_subject = [{"subject": run.name, "single": {}, "multi": {}, "all": {},
+                    "train_sizes": {format_group(g): len(r.train)
+                                    for g, r in run.groups.items()}}
                    for run in base]
     for name, method, runs in variants:
         for k, run in enumerate(runs):
@@ -217,7 +220,8 @@ def timesteps_experiment(ctx: Context) -> dict:
     first = per_subject[0]
     return {"experiment": "timesteps", "steps": list(cfg.steps), "rounds": cfg.rounds,
             "subject": first["subject"], "single": first["single"], "multi": first["multi"],
-            "all": first["all"], "per_subject": per_subject}
+            "all": first["all"], "train_sizes": first["train_sizes"],
+            "per_subject": per_subject}
 
 
 def lr_experiment(ctx: Context) -> dict:
@@ -382,6 +386,9 @@ def replications_experiment(ctx: Context) -> dict:
         if steps:
             claims[f"E2 after {last} < after {first} steps"] = sum(
                 e["steps"][kind]["E2"][last] < e["steps"][kind]["E2"][first]
+                for e in per_seed)
+            claims[f"E2 after {last} <= after {first} steps"] = sum(
+                e["steps"][kind]["E2"][last] <= e["steps"][kind]["E2"][first]
                 for e in per_seed)
         result[kind] = {"methods": agg, "claims_hold": claims, "n_seeds": len(seeds),
                         "steps": steps}
