@@ -154,3 +154,20 @@ def test_an_unknown_object_names_file_and_line(kb, tmp_path):
     path.write_text("step,objects,task\n1,knife,use\n2,spatula,use\n3,knife,use\n")
     with pytest.raises(IntentError, match=r"r.csv:3: objects spatula"):
         learn(kb, [SubjectData("r", read_records(path))], eq2(), test_size=1)
+
+
+def test_e1_for_a_pair_scores_atom_tuples_by_product(kb):
+    # knife: the 5 atoms OA affords (the pair's E1 targets are among them; placeOn
+    # holdingPart is a single-object target only); table: placeOn and push supportingPart.
+    know = kb.group(("knife", "table"))
+    e1 = ActionOnly()
+    scores = e1.scores(know, None)
+    assert len(scores) == 5 * 2
+    use, place = e1.target(know, "use"), e1.target(know, "place")
+    assert use == (("cutWith", "knife", "cuttingPart"), ("placeOn", "table", "supportingPart"))
+    assert place == (("grasp", "knife", "holdingPart"), ("placeOn", "table", "supportingPart"))
+    assert scores[use] == pytest.approx(0.95 * 0.95) and scores[place] == scores[use]
+    # the two targets tie for the top: each is proposed first or second
+    rng = __import__("random").Random(0)
+    from intent.experiments.protocol import interactions
+    assert {interactions(scores, use, rng) for _ in range(50)} == {1, 2}
