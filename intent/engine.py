@@ -160,6 +160,7 @@ class CompiledScene:
         # One WmcManager per query on q ∧ C, and one on C for the normalisation.
         self.tasks_index = {}     # key -> query slot
         self.task_names = {}      # key -> the ground query term, task(jaco, use, knife)
+        self.action_names = {}    # key -> action(jaco, cutWith, knife, cuttingPart)
         self.actions_index = {}
         self._managers = []
         self._constant = []       # p of a query that is ⊤ (no manager needed)
@@ -180,8 +181,7 @@ class CompiledScene:
                 self._constant.append(None)
                 self._managers.append(wmc)
             (self.tasks_index if kind == "task" else self.actions_index)[key] = slot
-            if kind == "task":
-                self.task_names[key] = name
+            (self.task_names if kind == "task" else self.action_names)[key] = name
             if kind == "task" and node != 0:
                 habit_atoms[key] = self._choice_atoms(name, node)
         self._habit_atoms = habit_atoms
