@@ -129,9 +129,14 @@ class Profile:
                                       "priors": {t: float(p) for t, p in priors.items()}})
                 self._write()
             except BaseException:
-                # not on disk, so not in memory either: the profile stays what the file says
+                # memory must say what the file says: roll back, then take the file's state
+                # in case the rename landed before the failure (e.g. in the directory fsync)
                 self._learner = Learner.from_dict(before[0])
                 del self._history[before[1]:]
+                try:
+                    self._refresh()
+                except ProfileError:
+                    pass
                 raise
         return probabilities
 
@@ -155,8 +160,8 @@ class Profile:
         return learner
 
     # --- internals ----------------------------------------------------------------------
-    def _to_json(self) -> bytes:
-        data = {"format": FORMAT, "version": VERSION, "revision": self._revision,
+    def _to_json(self, revision: int) -> bytes:
+        data = {"format": FORMAT, "version": VERSION, "revision": revision,
                 "learner": self._learner.to_dict(), "history": self._history}
         return (json.dumps(data, indent=1, allow_nan=False) + "\n").encode("utf-8")
 
@@ -178,18 +183,17 @@ class Profile:
             self._learner, self._history, self._revision = learner, history, revision
 
     def _write(self) -> None:
-        self._revision += 1
+        revision = self._revision + 1
         try:
-            data = self._to_json()
+            data = self._to_json(revision)
         except (TypeError, ValueError) as exc:
-            self._revision -= 1
             raise ProfileError(f"{self._path}: state not serialisable ({exc})") from None
         _remove_stale_temporaries(self._path)
         try:
             _atomic_write(self._path, data)
         except OSError as exc:
-            self._revision -= 1
             raise ProfileError(f"{self._path}: cannot write ({exc.strerror or exc})") from None
+        self._revision = revision
 
     @contextmanager
     def _locked(self):

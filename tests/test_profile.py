@@ -200,37 +200,35 @@ def expected_task(step_index: int) -> str:
 def test_sigkill_during_writes_leaves_the_old_or_the_new_complete_profile(tmp_path):
     path = tmp_path / "crash.json"
     rng = random.Random(1992)
-    acknowledged, kills_mid_run, kills_mid_save = 0, 0, 0
+    acknowledged, kills_mid_save = 0, 0
     for _ in range(40):
         child = subprocess.Popen([sys.executable, "-c", CRASHER, str(path)],
                                  stdout=subprocess.PIPE, text=True)
         ready = child.stdout.readline().split()
         assert ready[0] == "ready" and int(ready[1]) == acknowledged
-        time.sleep(rng.uniform(0.0, 0.08))
+        # let it record 1-3 steps (whatever the machine's speed), then kill it at a random
+        # moment of the following ones
+        acks = [int(child.stdout.readline()) for _ in range(rng.randint(1, 3))]
+        time.sleep(rng.uniform(0.0, 0.03))
         child.send_signal(signal.SIGKILL)
-        out = child.stdout.read().split()
+        acks += [int(x) for x in child.stdout.read().split()]
         child.wait()
         child.stdout.close()
         # a temporary left behind: the kill hit a save between creating it and the rename
         kills_mid_save += any(p.name.endswith(".tmp") for p in tmp_path.iterdir())
-        if out:
-            acknowledged = int(out[-1])
-            kills_mid_run += 1
         profile = Profile.open(path)        # loads: never half-written
         n = len(profile.history)
         # nothing acknowledged is lost; at most the one step in flight got in as well
-        assert acknowledged <= n <= acknowledged + 1
+        assert acks[-1] <= n <= acks[-1] + 1
         acknowledged = n
         assert [r["task"] for r in profile.history] == [expected_task(i) for i in range(n)]
         assert profile.replay(make_learner("eq2")).to_dict() == profile.learner.to_dict()
-    print(f"\n{kills_mid_run} kills while recording, {kills_mid_save} inside a save, "
-          f"{acknowledged} steps on disk")
-    assert kills_mid_run >= 20 and acknowledged > 100
+    print(f"\n40 kills, {kills_mid_save} inside a save, {acknowledged} steps on disk")
+    assert acknowledged >= 40
     assert kills_mid_save >= 1  # the test did hit writes in progress (about 1 kill in 4 does)
     # temporaries of killed writers are cleared by the next write
     Profile.open(path).record("knife", PRIORS, "use")
     assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")] == []
-
 
 def test_habits_and_profiles_import_nothing_heavy():
     code = ("import sys, intent.profile, intent.habits; "
@@ -244,3 +242,34 @@ def test_unreadable_or_odd_paths_are_profile_errors(tmp_path):
     (tmp_path / "adir").mkdir()
     with pytest.raises(ProfileError, match="cannot read"):
         Profile.open(tmp_path / "adir")
+
+
+def test_memory_follows_the_disk_when_a_write_fails_before_or_after_the_rename(tmp_path,
+                                                                               monkeypatch):
+    import intent.profile as profile_module
+    path = tmp_path / "g.json"
+    profile = Profile.open(path)
+    profile.record("knife", PRIORS, "use")
+    real_write = profile_module._atomic_write
+
+    def fails_before(p, data):
+        raise OSError(28, "No space left on device")
+
+    def fails_after(p, data):  # the rename landed, the directory fsync failed
+        real_write(p, data)
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(profile_module, "_atomic_write", fails_before)
+    with pytest.raises(ProfileError, match="No space left"):
+        profile.record("knife", PRIORS, "pass")
+    assert [r["task"] for r in profile.history] == ["use"]
+    monkeypatch.setattr(profile_module, "_atomic_write", fails_after)
+    with pytest.raises(ProfileError, match="Input/output error"):
+        profile.record("knife", PRIORS, "grasp")
+    on_disk = Profile.open(path)
+    assert [r["task"] for r in on_disk.history] == ["use", "grasp"]
+    assert profile.learner.to_dict() == on_disk.learner.to_dict()
+    assert profile.revision == on_disk.revision
+    monkeypatch.setattr(profile_module, "_atomic_write", real_write)
+    profile.record("knife", PRIORS, "use")
+    assert [r["task"] for r in Profile.open(path).history] == ["use", "grasp", "use"]
