@@ -17,6 +17,11 @@ Method (SPEC §11):
 * ``ontology_ms`` — first rank of a one-object scene when the rule base holds 100, 1000,
   10000 object instances (generated: copies of the stock objects' classes and default
   parts under new names), the rule database prepared beforehand; ``ratio`` = 10000 / 100.
+* ``update_rerank_ms`` — the user's yes to the next ranking through the harness:
+  ``Reasoner.feedback`` (one Eq. 2 time-step of the focus group, in-memory learner) and
+  ``Reasoner.rank`` of the cached scene; median over many yeses.
+  ``update_rerank_profile_ms`` — the same with a profile, so each yes is also saved
+  atomically (tmp, fsync, rename) before the re-rank: disk-bound.
 
 Timing is wall-clock (``time.perf_counter``), medians of repeats, on one core.
 """
@@ -214,6 +219,40 @@ def _flagship(rb) -> str:
         if n > best_n:
             best, best_n = obj, n
     return best
+
+
+# ---- update_rerank_ms ----------------------------------------------------------------------
+
+def _update_rerank_times(ctx: BenchContext, profile, repeats: int) -> list[float]:
+    """Seconds from the user's yes to the next ranking: ``Reasoner.feedback`` (one habit
+    time-step of the focus group; with a profile also its atomic save) then
+    ``Reasoner.rank`` of the cached scene (engine re-weighting, D-S fusion, ordering)."""
+    from intent.reasoner import Reasoner
+    reasoner = Reasoner(logic=ctx.rulebase, profile=profile, seed=ctx.seed)
+    scene = _scene(ctx.rulebase, [ctx.flagship])
+    tasks = sorted({c["task"] for c in reasoner.rank(scene)})   # compiles: now warm
+    rng = random.Random(ctx.seed)
+    times = []
+    for _ in range(repeats):
+        task = rng.choice(tasks)
+        t0 = time.perf_counter()
+        reasoner.feedback(scene, task)
+        reasoner.rank(scene)
+        times.append(time.perf_counter() - t0)
+    return times
+
+
+@measurement("update_rerank_ms")
+def update_rerank_ms(ctx: BenchContext) -> float:
+    """Median ms of a habit update (in-memory learner) and the full re-rank after it."""
+    return _median_ms(_update_rerank_times(ctx, None, ctx.repeats(300, 30)))
+
+
+@measurement("update_rerank_profile_ms")
+def update_rerank_profile_ms(ctx: BenchContext) -> float:
+    """The same with a profile on disk: each yes is saved (tmp, fsync, rename) first."""
+    path = ctx.scratch / "bench_profile.json"
+    return _median_ms(_update_rerank_times(ctx, path, ctx.repeats(50, 10)))
 
 
 # ---- miss_ms -------------------------------------------------------------------------------
