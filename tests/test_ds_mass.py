@@ -307,3 +307,32 @@ def test_frames_of_different_size_combine_on_their_union():
     assert out[("a", "b", "c")] == pytest.approx(k) and out[("b",)] == pytest.approx(0.18)
     dempster, k2 = combine(m1, m2)
     assert k2 == pytest.approx(k) and dempster[("b",)] == pytest.approx(1.0)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(intervals, intervals)
+def test_fuse_is_combine_on_the_binary_frame(a, b):
+    from intent.ds import fuse
+    ma, mb = MassFunction.binary(a), MassFunction.binary(b)
+    for rule in ("dempster", "yager"):
+        try:
+            joint, k = combine(ma, mb, rule=rule)
+        except EvidenceError:
+            with pytest.raises(EvidenceError, match="total conflict"):
+                fuse(a, b, rule=rule)
+            continue
+        fused, k2 = fuse(a, b, rule=rule)
+        assert k2 == pytest.approx(k, abs=1e-12)
+        assert tuple(fused) == pytest.approx(tuple(joint.interval(["x"])), abs=1e-9)
+
+
+def test_fuse_known_values():
+    from intent.ds import fuse
+    # two detectors: [0.8, 0.9] and [0.6, 1.0]; K = 0.8·0 + 0.1·0.6 = 0.06
+    out, k = fuse(Interval(0.8, 0.9), Interval(0.6, 1.0))
+    assert k == pytest.approx(0.06)
+    assert out.bel == pytest.approx((0.48 + 0.8 * 0.4 + 0.1 * 0.6) / 0.94)
+    assert out.pl == pytest.approx(1 - (0.1 * 0.4) / 0.94)
+    with pytest.raises(EvidenceError, match="total conflict"):
+        fuse(Interval(1, 1), Interval(0, 0))
+    assert fuse(Interval(1, 1), Interval(0, 0), rule="yager") == (Interval(0.0, 1.0), 1.0)

@@ -213,3 +213,35 @@ def from_probability(p: float, reliability: float = 1.0) -> Interval:
     p = check_unit(p, "probability")
     r = check_unit(reliability, "reliability")
     return Interval(r * p, 1.0 - r * (1.0 - p))
+
+
+def fuse(a: Interval, b: Interval, rule: str = "dempster") -> tuple[Interval, float]:
+    r"""Two independent pieces of evidence about the *same* proposition, combined.
+
+    On the binary frame {x, ¬x}, with masses (t, f, θ) = (Bel, 1 − Pl, Pl − Bel):
+
+    .. math::
+       K = t_a f_b + f_a t_b,\qquad
+       m(x) = t_a t_b + t_a\theta_b + \theta_a t_b,\qquad
+       m(\neg x) = f_a f_b + f_a\theta_b + \theta_a f_b,\qquad m(\Theta) = \theta_a\theta_b.
+
+    ``rule="dempster"`` (default) divides by 1 − K and raises :class:`EvidenceError` on total
+    conflict ([1, 1] against [0, 0]); ``rule="yager"`` adds K to m(Θ). Returns
+    ``(interval, K)``. This is :func:`intent.ds.combine` specialised to binary frames.
+    """
+    if not isinstance(a, Interval) or not isinstance(b, Interval):
+        raise EvidenceError("fuse takes two Intervals")
+    ta, fa, tha = a.masses
+    tb, fb, thb = b.masses
+    conflict = ta * fb + fa * tb
+    m_true = ta * tb + ta * thb + tha * tb
+    m_false = fa * fb + fa * thb + tha * fb
+    if rule == "dempster":
+        keep = m_true + m_false + tha * thb
+        if keep <= 0.0:
+            raise EvidenceError(f"total conflict between {a} and {b}: Dempster's rule is "
+                                "undefined, try rule='yager'")
+        return Interval(m_true / keep, 1.0 - m_false / keep), conflict
+    if rule == "yager":
+        return Interval(m_true, 1.0 - m_false), conflict
+    raise EvidenceError(f"unknown combination rule {rule!r}; choose 'dempster' or 'yager'")
