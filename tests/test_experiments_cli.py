@@ -119,3 +119,20 @@ def test_lr_sweep_follows_the_learning_rate(full_run):
     for a in lr["alphas"]:
         p = lr["p"][str(a)]
         assert p[end2] < p[end1]
+
+
+def test_all_on_a_file_of_pairs_only_skips_what_it_cannot_do(tmp_path):
+    rows = ["step,objects,task"] + [f"{k},knife+table,{'use' if k % 3 else 'place'}"
+                                    for k in range(1, 16)]
+    path = tmp_path / "pairs.csv"
+    path.write_text("\n".join(rows) + "\n")
+    out = intent("experiment", "all", "--records", path, "--out", tmp_path / "o",
+                 "--json", "--no-progress")
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert result["ablation"]["single"]["E1"]["n"] == 0
+    assert result["ablation"]["multi"]["E2"]["n"] == 50
+    assert "no records of group knife" in result["lr"]["skipped"]
+    assert result["replications"]["seeds"] == []
+    report = (tmp_path / "o" / "report.md").read_text()
+    assert "Skipped: no records of group knife" in report and "n/a" in report

@@ -109,6 +109,8 @@ def timesteps_figure(data: dict, out: Path) -> list[Path]:
 
 def lr_figure(data: dict, out: Path) -> list[Path]:
     """Fig. 10: p(focus task) per α, (a) initial learning, (b) habit switching."""
+    if data.get("skipped"):
+        return []
     plt = _pyplot()
     first_end = data["boundaries"][0] if data["boundaries"] else None
     fig, axes = plt.subplots(1, 2 if first_end is not None else 1, figsize=(11, 3.8),

@@ -141,20 +141,7 @@ def render(results: dict, settings: dict) -> str:
             lines.append(f"| {m} | {kind} | "
                          + " | ".join(_ms(by_step.get(s)) for s in steps) + " |")
 
-    lines += ["", f"## Learning rate (Fig. 10): p({lr['task']}-{lr['group']})", "",
-              "p at the end of each subject's training, and E2's test interactions after "
-              "full training pooled over all groups and subjects.", "",
-              "| α | " + " | ".join(f"p after {t['subject']} (true {t['p']:.2f})"
-                                    for t in lr["truth"]) + " | E2 interactions |",
-              "|---|" + "---|" * (len(lr["truth"]) + 1)]
-    ends = [*lr["boundaries"], None]
-    for alpha in lr["alphas"]:
-        series = lr["p"][str(alpha)]
-        cells = [series[-1] if e is None else series[e] for e in ends]
-        lines.append(f"| {alpha} | " + " | ".join("–" if c is None else f"{c:.3f}"
-                                                  for c in cells)
-                     + f" | {_ms(lr['E2_after_training'][str(alpha)])} |")
-
+    lines += _lr_section(lr)
     lines += replications_section(results.get("replications"))
     lines += ["", "## The issue's checks on this run", ""]
     for claim, ok, numbers in checks(results):
@@ -167,6 +154,25 @@ def render(results: dict, settings: dict) -> str:
               "`fig12_action_sequence.png`, `fig13_ablation.png`, `fig14_learners.png`, "
               "`fig15_replications.png`.", ""]
     return "\n".join(lines)
+
+
+def _lr_section(lr: dict) -> list[str]:
+    lines = ["", f"## Learning rate (Fig. 10): p({lr['task']}-{lr['group']})", ""]
+    if lr.get("skipped"):
+        return lines + [f"Skipped: {lr['skipped']}."]
+    lines += ["p at the end of each subject's training, and E2's test interactions after "
+              "full training pooled over all groups and subjects.", "",
+              "| α | " + " | ".join(f"p after {t['subject']} (true {t['p']:.2f})"
+                                    for t in lr["truth"]) + " | E2 interactions |",
+              "|---|" + "---|" * (len(lr["truth"]) + 1)]
+    ends = [*lr["boundaries"], None]
+    for alpha in lr["alphas"]:
+        series = lr["p"][str(alpha)]
+        cells = [series[-1] if e is None else series[e] for e in ends]
+        lines.append(f"| {alpha} | " + " | ".join("–" if c is None else f"{c:.3f}"
+                                                  for c in cells)
+                     + f" | {_ms(lr['E2_after_training'][str(alpha)])} |")
+    return lines
 
 
 def replications_section(rep: dict | None) -> list[str]:

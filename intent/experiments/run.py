@@ -224,14 +224,22 @@ def timesteps_experiment(ctx: Context) -> dict:
             "per_subject": per_subject}
 
 
-def lr_experiment(ctx: Context) -> dict:
+def lr_experiment(ctx: Context, required: bool = True) -> dict:
     """Fig. 10: p(focus task) over time for each α, initial learning and habit switching.
 
     Also the E2 test interactions after full training per α, pooled over the stream.
+    Without records of the focus group this is an error, or (``required=False``, inside
+    ``all``) a result that says it was skipped.
     """
     ctx.label("lr")
     cfg = ctx.config
     group, task = tuple(cfg.lr_focus[0]), cfg.lr_focus[1]
+    if not any(group in {r.group for r in s.records} for s in ctx.stream):
+        reason = f"no records of group {format_group(group)} in the stream"
+        if required:
+            raise IntentError(f"lr: {reason}")
+        return {"experiment": "lr", "group": format_group(group), "task": task,
+                "skipped": reason}
     series, boundaries, interactions = {}, [], {}
     e2 = TaskOnly()
     for alpha in cfg.alphas:
@@ -249,8 +257,6 @@ def lr_experiment(ctx: Context) -> dict:
         values = [v for run in runs for g in run.groups.values()
                   for v in evaluate(e2, ctx.kb, g, rounds=cfg.rounds, seed=cfg.seed)]
         interactions[str(alpha)] = summary(values)
-    if not any(series.values()):
-        raise IntentError(f"lr: no records of group {format_group(group)} in the stream")
     runs = ctx.runs()
     truth = [{"subject": r.name, "p": r.groups[group].truth.get(task)}
              for r in runs if group in r.groups]
@@ -397,7 +403,7 @@ def replications_experiment(ctx: Context) -> dict:
 
 def all_experiments(ctx: Context) -> dict:
     return {"habits": habits_experiment(ctx), "timesteps": timesteps_experiment(ctx),
-            "lr": lr_experiment(ctx), "ablation": ablation_experiment(ctx),
+            "lr": lr_experiment(ctx, required=False), "ablation": ablation_experiment(ctx),
             "replications": replications_experiment(ctx)}
 
 
