@@ -8,7 +8,9 @@ timesteps  test interactions after 5, 15, 50 training steps, 5 rounds          F
 lr         p(use-knife) over time for α ∈ {0.01, 0.05, 0.1, 0.4, 0.7}           Fig. 10
 ablation   E1 / E2 / E3 / oracle / random / frequency after full training,    Figs. 11-13,
            and the better learners side by side                                Table 12
-all        the four above from one shared training run, plus the report
+replica-   the ablation, learners and cold start on 10 seeds of the simulated  (ours)
+tions      subjects (mean and spread over seeds, claims counted per seed)
+all        all of the above from shared training runs, plus report.md
 =========  ==================================================================  ===========
 
 A *stream* is the list of subjects in the order their habits are lived (habit switching):
