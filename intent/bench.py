@@ -119,7 +119,8 @@ def naive_rank(engine, scene, habits, rng, one_program: bool = False):
     from problog.engine import DefaultEngine
     from problog.logic import Term, list2term
     from problog.program import PrologString
-    from intent.engine import Marginals, _fusion_instance
+    from intent.engine import Marginals
+    from intent.engine.fusion import from_answer
 
     compiled = engine.compile(scene)          # only to know which ground queries exist
     queries = {("task", k): str(n) for k, n in compiled.task_names.items()}
@@ -142,7 +143,7 @@ def naive_rank(engine, scene, habits, rng, one_program: bool = False):
     goal = Term("fusion", None, None, list2term([Term(n) for n in scene.group]),
                 None, None, None, None, None)
     derivable = {t for (g, t) in tasks if g == scene.group}
-    instances = [i for i in map(_fusion_instance, problog_engine.query(db, goal))
+    instances = [i for i in map(from_answer, problog_engine.query(db, goal))
                  if i.task in derivable]
     return _order(scene, Marginals(tasks, actions), instances, rng)
 
@@ -322,6 +323,21 @@ def ontology_ms(ctx: BenchContext) -> dict:
         out[str(size)] = _median_ms(times)
     out["ratio"] = out[str(sizes[-1])] / out[str(sizes[0])]
     return out
+
+
+# ---- reproduction_s ------------------------------------------------------------------------
+
+@measurement("reproduction_s")
+def reproduction_s(ctx: BenchContext) -> float:
+    """The whole SPEC §6 run, seconds: ``intent experiment all`` on the three simulated
+    subjects (training, every experiment, the replications, figures, JSON and report),
+    written to the scratch folder; with ``quick`` one replication seed instead of ten."""
+    from intent.experiments.run import Config, run_experiment
+    config = Config(logic=ctx.logic, seed=ctx.seed, out=ctx.scratch / "experiments",
+                    replications=1 if ctx.quick else 10, progress=False)
+    t0 = time.perf_counter()
+    run_experiment("all", config)
+    return time.perf_counter() - t0
 
 
 # ---- running -------------------------------------------------------------------------------

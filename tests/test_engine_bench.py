@@ -61,4 +61,6 @@ def test_measurements_are_a_registry_run_in_order(monkeypatch):
 
 
 def test_the_stock_measurements_are_registered():
-    assert [n for n, _ in bench.MEASUREMENTS][:3] == ["rank_ms", "miss_ms", "ontology_ms"]
+    names = [n for n, _ in bench.MEASUREMENTS]
+    assert {"rank_ms", "miss_ms", "ontology_ms"} <= set(names)
+    assert len(names) == len(set(names))
