@@ -8,8 +8,13 @@ whatever that surface's colour), a morphological white top-hat with a disc of di
 
     T(Y) = Y − open(Y)
 
-keeps only bright structures smaller than the disc. Candidates are the local maxima of
-``T(Y)`` (5×5 neighbourhood) above ``tophat_v``. A candidate is a spot when
+keeps only bright structures smaller than the disc. Candidates
+(:meth:`SpotDetector.candidates`) are the local maxima of ``T(Y)`` (5×5 neighbourhood) above
+``tophat_v`` whose core is not a saturated colour (smallest channel ≥ ``candidate_core_min``).
+
+Which candidates are spots is decided by a learned verifier when one is given (the shipped
+one: :mod:`perception.spot_verifier`, a tiny CNN on the candidate's 17×17 neighbourhood,
+trained on rendered frames), else by hand-set rules. A candidate passes the rules when
 
 * its core is near white: the smallest channel ≥ ``core_min`` (rejects small saturated
   coloured patches such as a remote's buttons);
@@ -20,6 +25,9 @@ keeps only bright structures smaller than the disc. Candidates are the local max
   (and likewise green), the upper quartile of ``C_c`` on the annulus 2–5 px exceeds the
   median of ``C_c`` on the annulus 8–12 px by ``glow_min``. A specular highlight on a red
   mug has red around it too, but no *more* red near it than farther out.
+
+On the rendered scenes the rules confuse small highlights on small coloured objects with
+spots far more often than the verifier (docs/perception.md has the figures).
 
 The answer is a :class:`LaserReading`: ``"none"``, ``"spot"`` or ``"multiple"`` (two spots of
 comparable strength: the user's intent is ambiguous).
@@ -72,47 +80,73 @@ class SpotDetector:
     """Finds laser spots in RGB frames (see the module docstring for the method)."""
 
     max_radius: int = 6            # px; larger bright blobs are not a laser spot
-    tophat_v: float = 25.0         # top-hat threshold on brightness Y (0–255)
-    core_min: float = 95.0         # the core's smallest channel: a laser core is near white
-    contrast: float = 30.0         # peak of Y above the surround's quantile
-    ring_quantile: float = 0.85    # the surround quantile (see the module docstring)
-    glow_min: float = 15.0         # laser chroma near the core above that farther out
-    ambiguity: float = 0.75        # a second spot this strong (relative) makes it "multiple"
+    tophat_v: float = 20.0         # candidate: top-hat of brightness Y (0–255) at least this
+    candidate_core_min: float = 60.0   # candidate: the core's smallest channel at least this
     max_candidates: int = 30
+    # The hand-set rules (used when no learned verifier is given):
+    core_min: float = 130.0        # the core's smallest channel: a laser core is near white
+    contrast: float = 45.0         # peak of Y above the surround's quantile
+    ring_quantile: float = 0.85    # the surround quantile (see the module docstring)
+    glow_min: float = 60.0         # laser chroma near the core above that farther out
+    # The learned verifier (perception.spot_verifier.SpotVerifier) and its threshold:
+    verifier: object = field(default=None, compare=False, repr=False)
+    verifier_threshold: float = 0.5
+    ambiguity: float = 0.75        # a second spot this strong (relative) makes it "multiple"
+
+    def candidates(self, image) -> list[tuple[int, int]]:
+        """Integer (x, y) of the bright, near-white local maxima of the top-hat, strongest first."""
+        import cv2
+
+        rgb = as_rgb_uint8(image)
+        th = self._tophat(rgb)
+        peaks = (th >= self.tophat_v) & (th >= cv2.dilate(th, np.ones((5, 5), np.uint8)))
+        ys, xs = np.nonzero(peaks)
+        order = np.argsort(-th[ys, xs], kind="stable")
+        core = cv2.dilate(rgb.min(axis=2), np.ones((3, 3), np.uint8))
+        out: list[tuple[int, int]] = []
+        for py, px in zip(ys[order], xs[order]):
+            if core[py, px] < self.candidate_core_min:
+                continue
+            if any(abs(x - px) <= 3 and abs(y - py) <= 3 for x, y in out):
+                continue   # a plateau's second maximum
+            out.append((int(px), int(py)))
+            if len(out) >= self.max_candidates:
+                break
+        return out
+
+    def _tophat(self, rgb: np.ndarray) -> np.ndarray:
+        import cv2
+
+        y = (rgb.astype(np.float32).sum(axis=2) / 3.0)
+        k = 2 * self.max_radius + 1
+        disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
+        return cv2.morphologyEx(cv2.GaussianBlur(y, (3, 3), 0), cv2.MORPH_TOPHAT, disc)
 
     def detect(self, image) -> LaserReading:
         """The laser reading of one frame; raises PerceptionError for an unusable image."""
-        import cv2
-
-        rgb = as_rgb_uint8(image).astype(np.int16)
+        rgb8 = as_rgb_uint8(image)
+        points = self.candidates(rgb8)
+        if not points:
+            return LaserReading(NONE)
+        rgb = rgb8.astype(np.int16)
         r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
         chroma = {"red": r - np.maximum(g, b), "green": g - np.maximum(r, b)}
-        y = (rgb.sum(axis=2) / 3.0).astype(np.float32)
-        k = 2 * self.max_radius + 1
-        disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
-        th = cv2.morphologyEx(cv2.GaussianBlur(y, (3, 3), 0), cv2.MORPH_TOPHAT, disc)
-        peaks = (th >= self.tophat_v) & (th >= cv2.dilate(th, np.ones((5, 5), np.uint8)))
-        ys, xs = np.nonzero(peaks)
-        order = np.argsort(-th[ys, xs])[: self.max_candidates]
-        spots: list[Spot] = []
-        for py, px in zip(ys[order], xs[order]):
-            if any(abs(s.x - px) <= 3 and abs(s.y - py) <= 3 for s in spots):
-                continue   # a plateau's second maximum
-            if rgb[max(0, py - 1):py + 2, max(0, px - 1):px + 2].min(axis=2).max() < self.core_min:
-                continue
-            if self._surround_contrast(y, px, py) < self.contrast:
-                continue
-            colour, glow = self._glow(chroma, px, py)
-            if glow < self.glow_min:
-                continue
-            # Centre: top-hat-weighted mean over the core (3 px around the peak).
-            y0, x0 = max(0, py - 3), max(0, px - 3)
-            win = th[y0:py + 4, x0:px + 4]
-            gy, gx = np.mgrid[y0:y0 + win.shape[0], x0:x0 + win.shape[1]]
-            w = np.maximum(win - 0.5 * th[py, px], 0) + 1e-6
-            cx, cy = float((gx * w).sum() / w.sum()), float((gy * w).sum() / w.sum())
-            area = int((win >= 0.5 * th[py, px]).sum())
-            spots.append(Spot(cx, cy, colour, float(th[py, px] + glow), area))
+        th = self._tophat(rgb8)
+        if self.verifier is not None:
+            scores = self.verifier.score(rgb8, points)
+            kept = [(p, float(sc)) for p, sc in zip(points, scores) if sc >= self.verifier_threshold]
+        else:
+            y = rgb.sum(axis=2).astype(np.float32) / 3.0
+            kept = []
+            for px, py in points:
+                if rgb[max(0, py - 1):py + 2, max(0, px - 1):px + 2].min(axis=2).max() < self.core_min:
+                    continue
+                if self._surround_contrast(y, px, py) < self.contrast:
+                    continue
+                if self._glow(chroma, px, py)[1] < self.glow_min:
+                    continue
+                kept.append(((px, py), float(th[py, px])))
+        spots = [self._spot(th, chroma, px, py, strength) for (px, py), strength in kept]
         if not spots:
             return LaserReading(NONE)
         spots.sort(key=lambda s: -s.strength)
@@ -120,6 +154,16 @@ class SpotDetector:
         if len(strong) > 1:
             return LaserReading(MULTIPLE, strong)
         return LaserReading(SPOT, (spots[0],))
+
+    def _spot(self, th, chroma, px: int, py: int, strength: float) -> Spot:
+        """A kept candidate's sub-pixel centre (top-hat-weighted over 3 px), colour and area."""
+        y0, x0 = max(0, py - 3), max(0, px - 3)
+        win = th[y0:py + 4, x0:px + 4]
+        gy, gx = np.mgrid[y0:y0 + win.shape[0], x0:x0 + win.shape[1]]
+        w = np.maximum(win - 0.5 * th[py, px], 0) + 1e-6
+        cx, cy = float((gx * w).sum() / w.sum()), float((gy * w).sum() / w.sum())
+        colour, _ = self._glow(chroma, px, py)
+        return Spot(cx, cy, colour, strength, int((win >= 0.5 * th[py, px]).sum()))
 
     def _surround_contrast(self, y: np.ndarray, px: int, py: int) -> float:
         """Peak of ``y`` near (px, py) minus the ring quantile (best of two radii)."""

@@ -46,6 +46,7 @@ class Dataset:
     images: np.ndarray      # N×H×W×3 uint8
     objects: np.ndarray     # N×H×W uint8
     parts: np.ndarray       # N×H×W uint8
+    spots: np.ndarray       # N×2 float (x, y) of the drawn laser spot, NaN where none
 
 
 def render_dataset(n: int, seed: int, labels: LabelSpace, synth: SynthConfig,
@@ -55,13 +56,16 @@ def render_dataset(n: int, seed: int, labels: LabelSpace, synth: SynthConfig,
     images = np.empty((n, synth.height, synth.width, 3), np.uint8)
     objects = np.empty((n, synth.height, synth.width), np.uint8)
     parts = np.empty((n, synth.height, synth.width), np.uint8)
+    spots = np.full((n, 2), np.nan)
     for i, view in enumerate(render_scenes(training_seeds(seed, scenes), labels, synth)):
         if i >= n:
             break
         images[i], objects[i], parts[i] = view.rgb, view.objects, view.parts
+        if view.spot is not None:
+            spots[i] = view.spot
         if progress is not None and (i + 1) % 50 == 0:
             progress(f"rendered {i + 1}/{n} views")
-    return Dataset(images, objects, parts)
+    return Dataset(images, objects, parts, spots)
 
 
 def class_weights(labels: np.ndarray, n_classes: int) -> np.ndarray:
@@ -185,12 +189,12 @@ def load_or_render(cache, n: int, seed: int, labels: LabelSpace, synth: SynthCon
             if str(z["key"]) == key:
                 if progress:
                     progress(f"using cached views {cache}")
-                return Dataset(z["images"], z["objects"], z["parts"])
+                return Dataset(z["images"], z["objects"], z["parts"], z["spots"])
     data = render_dataset(n, seed, labels, synth, progress)
     if cache is not None:
         Path(cache).parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(str(cache) + ".tmp.npz")
         np.savez(tmp, key=np.array(key), images=data.images, objects=data.objects,
-                 parts=data.parts)
+                 parts=data.parts, spots=data.spots)
         tmp.replace(cache)
     return data

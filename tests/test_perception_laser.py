@@ -1,0 +1,104 @@
+"""Laser spot detection, the object under it, and dwell selection on small synthetic arrays."""
+import numpy as np
+import pytest
+
+from perception.laser import DwellSelector, SpotDetector, object_at
+from perception.spot import SpotStyle, draw_spot, wobble_path
+
+
+def grey(h=120, w=160, v=110):
+    return np.full((h, w, 3), v, np.uint8)
+
+
+def scene_with_shapes():
+    """A grey table with a big saturated red block and a bright white block (corners!)."""
+    img = grey()
+    img[20:70, 20:80] = (220, 25, 20)
+    img[80:110, 100:150] = (235, 235, 235)
+    return img
+
+
+@pytest.mark.parametrize("colour, centre", [
+    ("red", (40.3, 95.6)), ("green", (40.3, 95.6)), ("red", (130.0, 40.0)),
+    ("green", (130.0, 40.0)),
+    ("green", (50.2, 45.1)),   # on the red block (a red spot there barely adds red: the
+])                             # hand-set rules miss it, the learned verifier is for that)
+def test_spot_found_where_drawn(colour, centre):
+    style = SpotStyle(colour=colour, core_radius=2.5, glow_sigma=4.5, glow_gain=0.85,
+                      core_whiteness=0.8)
+    reading = SpotDetector().detect(draw_spot(scene_with_shapes(), centre, style))
+    assert reading.status == "spot"
+    assert np.hypot(reading.spot.x - centre[0], reading.spot.y - centre[1]) < 1.5
+    assert reading.spot.colour == colour
+
+
+def test_shapes_alone_are_not_spots():
+    assert SpotDetector().detect(scene_with_shapes()).status == "none"
+
+
+def test_small_saturated_patch_is_not_a_spot():
+    img = grey()
+    img[50:54, 60:64] = (255, 0, 0)     # a remote's red button
+    assert SpotDetector().detect(img).status == "none"
+
+
+def test_two_spots_are_ambiguous():
+    style = SpotStyle("red", 2.5, 4.5, 0.85, 0.8)
+    img = draw_spot(draw_spot(grey(), (40, 40), style), (120, 80), style)
+    reading = SpotDetector().detect(img)
+    assert reading.status == "multiple" and len(reading.spots) == 2 and reading.spot is None
+
+
+def test_spot_partly_outside_frame_does_not_crash():
+    style = SpotStyle("green", 3.0, 5.0, 0.9, 0.8)
+    reading = SpotDetector().detect(draw_spot(grey(), (-2.0, 60.0), style))
+    assert reading.status in ("none", "spot")
+
+
+def test_object_at_majority_and_background():
+    labels = np.zeros((40, 40), np.uint8)
+    labels[10:30, 10:30] = 3
+    labels[10:30, 19:30] = 5            # the right half is object 5
+    assert object_at(labels, 25.0, 20.0, radius=2.0) == 5
+    assert object_at(labels, 13.0, 20.0, radius=2.0) == 3
+    assert object_at(labels, 2.0, 2.0) == 0
+    assert object_at(labels, 10.0, 20.0, radius=3.0, min_fraction=0.9) == 0   # on the edge
+    assert object_at(labels, 500.0, 500.0) == 0                                # outside
+
+
+def test_dwell_selects_after_dwell_frames():
+    sel = DwellSelector(dwell_frames=4, tolerance=1)
+    out = [sel.update(o) for o in ["mug"] * 6]
+    assert out == [None, None, None, "mug", None, None]
+    assert sel.attention == ["mug"]
+
+
+def test_dwell_tolerates_short_wobble_but_not_a_move():
+    sel = DwellSelector(dwell_frames=4, tolerance=2)
+    seq = ["mug", "mug", None, "knife", "mug", "mug"]      # two frames off, then back
+    assert [sel.update(o) for o in seq][-2:] == [None, "mug"]
+    sel = DwellSelector(dwell_frames=4, tolerance=1)
+    seq = ["mug", "mug", "knife", "knife", "knife", "knife", "knife"]
+    out = [sel.update(o) for o in seq]
+    assert "mug" not in out and out[-1] == "knife" or out[-2] == "knife"
+    assert sel.attention == ["knife"]
+
+
+def test_dwell_attention_order_without_repeats():
+    sel = DwellSelector(dwell_frames=2, tolerance=0)
+    for o in ["knife"] * 3 + [None] + ["table"] * 3 + ["knife"] * 3:
+        sel.update(o)
+    assert sel.attention == ["knife", "table"]
+
+
+def test_dwell_never_selects_nothing():
+    sel = DwellSelector(dwell_frames=2, tolerance=0)
+    assert all(sel.update(None) is None for _ in range(10))
+    assert sel.attention == []
+
+
+def test_wobble_path_is_seeded_and_stays_near_aim():
+    a = wobble_path((50, 60), 30, np.random.default_rng(1))
+    b = wobble_path((50, 60), 30, np.random.default_rng(1))
+    assert np.array_equal(a, b)
+    assert np.median(np.hypot(a[:, 0] - 50, a[:, 1] - 60)) < 5

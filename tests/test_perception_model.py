@@ -1,0 +1,72 @@
+"""The two-headed network: shapes, save/load with its names, bad weight folders, learning."""
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from intent.errors import PerceptionError
+from perception import model as model_mod
+from perception.labels import LabelSpace
+from perception.predictor import Predictor
+
+LABELS = LabelSpace(("a", "b", "c"), ("p", "q"))
+
+
+def test_heads_have_one_channel_per_class_plus_background():
+    net = model_mod.PartSegNet(3, 2, width=4)
+    lo, lp = net(torch.zeros(2, 3, 32, 48))
+    assert lo.shape == (2, 4, 32, 48) and lp.shape == (2, 3, 32, 48)
+
+
+def test_save_load_round_trip_keeps_names_and_outputs(tmp_path):
+    meta = model_mod.ModelMeta(list(LABELS.objects), list(LABELS.parts), (32, 48), width=4)
+    net = model_mod.build(meta).eval()
+    model_mod.save(net, meta, tmp_path)
+    loaded, meta2 = model_mod.load(tmp_path)
+    assert meta2.objects == ["a", "b", "c"] and meta2.parts == ["p", "q"]
+    x = torch.randn(1, 3, 32, 48)
+    with torch.no_grad():
+        assert torch.allclose(net(x)[0], loaded(x)[0], atol=0.05)   # stored as float16
+    pred = Predictor(tmp_path, threads=1).predict(np.zeros((64, 96, 3), np.uint8))
+    assert pred.object_prob.shape == (64, 96, 4)                    # resized back to the frame
+    assert np.allclose(pred.part_prob.sum(axis=2), 1.0, atol=1e-3)
+
+
+def test_missing_or_corrupt_weights_are_clear_errors(tmp_path):
+    with pytest.raises(PerceptionError, match="no trained perception model"):
+        model_mod.load(tmp_path)
+    meta = model_mod.ModelMeta(list(LABELS.objects), list(LABELS.parts), (32, 48), width=4)
+    model_mod.save(model_mod.build(meta), meta, tmp_path)
+    (tmp_path / model_mod.META_FILE).write_text("{not json")
+    with pytest.raises(PerceptionError, match="unreadable"):
+        model_mod.load(tmp_path)
+    d = json.loads(json.dumps({"version": 1, "objects": ["a"], "parts": ["p", "q"], "width": 4}))
+    (tmp_path / model_mod.META_FILE).write_text(json.dumps(d))
+    with pytest.raises(PerceptionError, match="do not match"):
+        model_mod.load(tmp_path)
+
+
+def test_a_few_training_steps_fit_a_fixed_batch():
+    """Smoke test of the loss and optimiser: a tiny net overfits two labelled images."""
+    import torch.nn.functional as F
+
+    torch.manual_seed(0)
+    rng = np.random.default_rng(0)
+    img = rng.integers(0, 255, (2, 32, 48, 3)).astype(np.uint8)
+    obj = np.zeros((2, 32, 48), np.int64)
+    obj[:, 8:24, 8:24] = 1
+    img[:, 8:24, 8:24] = (200, 40, 40)
+    part = (obj * (np.arange(48)[None, None, :] > 16)).astype(np.int64)
+    net = model_mod.PartSegNet(3, 2, width=4)
+    opt = torch.optim.Adam(net.parameters(), lr=1e-2)
+    x = model_mod.to_tensor(img)
+    losses = []
+    for _ in range(30):
+        lo, lp = net(x)
+        loss = F.cross_entropy(lo, torch.from_numpy(obj)) + F.cross_entropy(lp, torch.from_numpy(part))
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(float(loss.detach()))
+    assert losses[-1] < 0.5 * losses[0]

@@ -1,0 +1,74 @@
+"""Rendered views of the robot world: exact labels, seeded pixels, the spot on its object."""
+import numpy as np
+import pytest
+
+from perception.labels import LabelSpace
+from perception.synth import SceneRenderer, SynthConfig, fixed_objects, render_scenes
+
+SMALL = SynthConfig(height=64, width=80, views_per_scene=2, min_objects=2, max_objects=3)
+
+
+@pytest.fixture(scope="module")
+def labels():
+    return LabelSpace.from_world_assets()
+
+
+@pytest.fixture(scope="module")
+def views(labels):
+    return list(render_scenes([11, 12], labels, SMALL))
+
+
+def test_label_space_comes_from_the_world_assets(labels):
+    from robot.world import available_objects
+
+    catalogue = available_objects()
+    assert set(labels.objects) == set(catalogue)
+    assert set(labels.parts) == {p for a in catalogue.values() for p in a.parts}
+
+
+def test_views_have_frame_shapes_and_types(views):
+    assert len(views) == 4
+    for v in views:
+        assert v.rgb.shape == (64, 80, 3) and v.rgb.dtype == np.uint8
+        assert v.objects.shape == v.parts.shape == (64, 80)
+
+
+def test_part_pixels_lie_on_objects_that_have_that_part(views, labels):
+    from robot.world import available_objects
+
+    catalogue = available_objects()
+    for v in views:
+        assert not np.any((v.parts > 0) & (v.objects == 0))
+        for o, p in set(zip(v.objects[v.parts > 0].tolist(), v.parts[v.parts > 0].tolist())):
+            assert labels.part_name(p) in catalogue[labels.object_name(o)].parts
+        present = {labels.object_name(k) for k in np.unique(v.objects) if k}
+        assert present <= set(v.scene_objects)
+
+
+def test_every_scene_holds_the_fixed_table(views, labels):
+    fixed = fixed_objects(labels)
+    assert fixed, "the world has a fixed work table"
+    for v in views:
+        assert set(fixed) <= set(v.scene_objects)
+
+
+def test_same_seed_same_pixels(labels):
+    a = next(iter(render_scenes([5], labels, SMALL)))
+    b = next(iter(render_scenes([5], labels, SMALL)))
+    c = next(iter(render_scenes([6], labels, SMALL)))
+    assert np.array_equal(a.rgb, b.rgb) and np.array_equal(a.parts, b.parts)
+    assert not np.array_equal(a.rgb, c.rgb)
+
+
+def test_spot_on_pointed_object(labels):
+    from robot.world import build_world
+
+    config = SynthConfig(height=64, width=80, p_no_spot=0.0, p_background_spot=0.0)
+    world = build_world(("table", "mug", "knife"), seed=3, arm=False)
+    rng = np.random.default_rng(0)
+    with SceneRenderer(world, labels, config) as renderer:
+        for _ in range(3):
+            v = renderer.render_view(rng)
+            assert v.pointed is not None and v.spot is not None
+            x, y = v.spot
+            assert labels.object_name(int(v.objects[int(round(y)), int(round(x))])) == v.pointed
