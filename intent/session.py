@@ -39,7 +39,7 @@ class Round:
 @dataclass
 class SessionResult:
     rounds: list[Round] = field(default_factory=list)
-    stopped: str = "done"           # "done" (rounds finished), "eof" or "quit"
+    stopped: str = "done"           # "done" (rounds finished), "eof", "quit" or "empty"
 
     def to_dict(self) -> dict:
         return {"rounds": [r.to_dict() for r in self.rounds], "stopped": self.stopped}
@@ -92,6 +92,11 @@ def run_session(reasoner, scene, answers: TextIO, say: Callable[[str], None], *,
         result.rounds.append(current)
         say(f"round {len(result.rounds)}: {len(candidates)} candidate(s)"
             + ("; unsure (best μ below threshold)" if current.unsure else ""))
+        if not candidates:
+            # No fusion rule applies to this group: nothing to ask, now or in later rounds.
+            say("  nothing to propose for this scene")
+            result.stopped = "empty"
+            return result
         for cand in candidates:
             current.proposals += 1
             say(f"  proposal {cand['rank']}: {describe_candidate(cand)}  accept? [y/n]")

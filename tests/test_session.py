@@ -130,3 +130,14 @@ def test_kill_between_answers_keeps_every_confirmed_step(tmp_path, knife_scene):
             proc.kill()
     history = Profile.load(profile).history
     assert [(r["group"], r["task"]) for r in history] == [("knife", "use")]
+
+
+def test_scene_without_candidates_stops_instead_of_looping():
+    reasoner = Reasoner()
+    no_task = {"objects": [{"name": "chair", "confidence": 1.0},
+                           {"name": "knife", "confidence": 1.0}]}
+    assert reasoner.rank(no_task) == []
+    lines = []
+    result = run_session(reasoner, no_task, io.StringIO("y\n" * 3), lines.append, rounds=0)
+    assert result.stopped == "empty" and len(result.rounds) == 1
+    assert result.rounds[0].proposals == 0 and result.rounds[0].unsure
