@@ -67,8 +67,8 @@ class Reasoner:
         self.profile = self._open_profile(profile, learner)
         # Without a profile the learner lives here; with one it is the profile's (which may
         # replace it when it re-reads the file under its lock), see the ``learner`` property.
-        self._learner = learner if learner is not None else (
-            None if self.profile is not None else _default_learner())
+        self._learner = None if self.profile is not None else (
+            learner if learner is not None else _default_learner())
         self._prepared: dict[tuple, _Prepared] = {}
 
     # -- scenes ---------------------------------------------------------------------------
@@ -80,6 +80,9 @@ class Reasoner:
         if isinstance(profile, (str, Path)):
             from intent.profile import Profile
             return Profile.open(profile, learner)
+        if learner is not None:
+            raise IntentError("Reasoner: an opened Profile brings its own learner; pass the "
+                              "learner to Profile.open, or pass the profile's path")
         return profile
 
     @property

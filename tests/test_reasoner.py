@@ -108,3 +108,20 @@ def test_unsure_flag_follows_threshold():
     assert not sure.unsure(sure.rank(KNIFE))
     picky = Reasoner(unsure_mu=1.0)
     assert picky.unsure(picky.rank(KNIFE))
+
+
+def test_profile_path_learner_and_second_reasoner(tmp_path):
+    from intent.habits import Eq2Learner
+    from intent.profile import Profile
+    path = tmp_path / "me.json"
+    first = Reasoner(profile=path, learner=Eq2Learner(alpha=0.4))
+    report = first.feedback(KNIFE, "pass")
+    assert report["saved"] == str(path)
+    class_priors = {c["task"]: c["p"] for c in Reasoner().rank(KNIFE, mode="task")}
+    assert report["priors"] == pytest.approx(class_priors)  # the group's class priors
+    # A second Reasoner on the same file ranks with what the first one learned.
+    second = Reasoner(profile=Profile.open(path))
+    assert second.habits(second.scene(KNIFE)) == first.habits(first.scene(KNIFE))
+    assert second.rank(KNIFE, mode="task")[0]["task"] == "pass"
+    with pytest.raises(IntentError, match="own learner"):
+        Reasoner(profile=Profile.open(path), learner=Eq2Learner())
