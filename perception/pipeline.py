@@ -57,7 +57,9 @@ class Perceiver:
     def __init__(self, predictor, detector: SpotDetector | None = None, dwell_frames: int = 5,
                  tolerance: int = 2, allowed_parts=None, rules: InstanceRules = InstanceRules()):
         self.predictor = predictor
-        self.detector = detector or SpotDetector()
+        if detector is None:   # the spot verifier shipped with the weights, if any
+            detector = SpotDetector(verifier=getattr(predictor, "spot_verifier", None))
+        self.detector = detector
         self.dwell = DwellSelector(dwell_frames, tolerance)
         self.allowed_parts = allowed_parts
         self.rules = rules

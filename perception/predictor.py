@@ -43,8 +43,13 @@ class Predictor:
 
         from perception import model as model_mod
 
+        from perception.spot_verifier import SpotVerifier
+
         torch.set_num_threads(max(1, int(threads)))
-        self.net, self.meta = model_mod.load(weights_dir or DEFAULT_WEIGHTS)
+        directory = weights_dir or DEFAULT_WEIGHTS
+        self.net, self.meta = model_mod.load(directory)
+        #: the laser-spot verifier trained with these weights (None if the folder has none)
+        self.spot_verifier = SpotVerifier.load(directory)
         self.labels = LabelSpace(tuple(self.meta.objects), tuple(self.meta.parts))
         self._torch = torch
         self._to_tensor = model_mod.to_tensor
@@ -60,6 +65,7 @@ class Predictor:
         self.net = net
         self.meta = model_mod.ModelMeta(list(labels.objects), list(labels.parts), tuple(input_hw))
         self.labels = labels
+        self.spot_verifier = None
         self._torch = torch
         self._to_tensor = model_mod.to_tensor
         return self

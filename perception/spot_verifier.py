@@ -19,6 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
+from intent.errors import PerceptionError
+
 PATCH = 17
 WEIGHTS_FILE = "spot.pt"
 HIT_PX = 3.0
@@ -111,11 +113,12 @@ def train_verifier(images, spots, detector, epochs: int = 6, seed: int = 0, prog
     X, Y = training_patches(images, spots, detector)
     n_pos = int(Y.sum())
     if n_pos == 0 or n_pos == len(Y):
-        raise ValueError("the training views give no positive or no negative spot candidates")
+        raise PerceptionError(f"{len(images)} training views give {n_pos} laser-spot candidates "
+                              f"of {len(Y)}: need both spots and non-spots (render more views)")
     pos_weight = torch.tensor((len(Y) - n_pos) / n_pos)
     net = _net()
     opt = torch.optim.Adam(net.parameters(), lr=2e-3)
-    Xt = torch.from_numpy(X).permute(0, 3, 1, 2).float().div_(127.5).sub_(1)
+    Xu = torch.from_numpy(X).permute(0, 3, 1, 2)      # uint8; scaled per batch (memory)
     Yt = torch.from_numpy(Y)
     history = []
     for epoch in range(epochs):
@@ -123,7 +126,7 @@ def train_verifier(images, spots, detector, epochs: int = 6, seed: int = 0, prog
         total = 0.0
         for start in range(0, len(Y), 256):
             idx = order[start:start + 256]
-            xb = Xt[idx]
+            xb = Xu[idx].float().div_(127.5).sub_(1)
             if augment:  # the spot has no orientation: flips and transposes are free data
                 if rng.random() < 0.5:
                     xb = xb.flip(3)
@@ -138,7 +141,8 @@ def train_verifier(images, spots, detector, epochs: int = 6, seed: int = 0, prog
         progress(f"spot verifier epoch {epoch + 1}: loss {history[-1]:.4f}")
     net.eval()
     with torch.inference_mode():
-        p = torch.sigmoid(net(Xt)[:, 0]).numpy()
+        p = np.concatenate([torch.sigmoid(net(Xu[i:i + 1024].float().div_(127.5).sub_(1))[:, 0]).numpy()
+                            for i in range(0, len(Y), 1024)])
     summary = {"candidates": int(len(Y)), "positives": n_pos, "loss": history,
                "train_recall": float(((p >= 0.5) & (Y > 0)).sum() / n_pos),
                "train_false_positive_rate": float(((p >= 0.5) & (Y == 0)).sum() / (len(Y) - n_pos))}

@@ -100,7 +100,8 @@ def _batches(data: Dataset, rng: np.random.Generator, batch: int, crop: tuple[in
 
 
 def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
-          synth: SynthConfig | None = None, progress=print, validation: Dataset | None = None):
+          synth: SynthConfig | None = None, progress=print, validation: Dataset | None = None,
+          extra: dict | None = None):
     """Train on ``data``, save weights and meta to ``out_dir``; return the training summary."""
     import torch
     import torch.nn.functional as F
@@ -159,7 +160,7 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
                      "synth": asdict(synth) if synth is not None else None,
                      "train_seed_range": None, "history": history,
                      "stopped_early": stopped_early,
-                     "seconds": round(time.monotonic() - t0, 1)}
+                     "seconds": round(time.monotonic() - t0, 1), **(extra or {})}
     if synth is not None:
         meta.training["synth"]["fovy"] = list(synth.fovy)
         meta.training["synth"]["spot_core_px"] = list(synth.spot_core_px)

@@ -24,6 +24,8 @@ def run(args) -> int:
 
     from intent.errors import PerceptionError
     from perception.labels import LabelSpace
+    from perception.laser import SpotDetector
+    from perception.spot_verifier import train_verifier
     from perception.predictor import DEFAULT_WEIGHTS
     from perception.synth import SynthConfig
     from perception.train import TrainConfig, load_or_render, train
@@ -40,8 +42,19 @@ def run(args) -> int:
     synth = SynthConfig()
     config = TrainConfig(n=args.n, epochs=args.epochs, seed=args.seed, threads=args.threads,
                          time_limit_s=args.time_limit)
+    out = args.out or DEFAULT_WEIGHTS
     data = load_or_render(args.cache, args.n, args.seed, labels, synth, progress=say)
-    summary = train(config, labels, data, args.out or DEFAULT_WEIGHTS, synth=synth, progress=say)
+    import torch
+
+    torch.set_num_threads(args.threads)
+    say("training the laser-spot verifier")
+    verifier, spot_summary = train_verifier(data.images, data.spots, SpotDetector(),
+                                            seed=args.seed, progress=say)
+    verifier.save(out)
+    say("training the segmentation network")
+    summary = train(config, labels, data, out, synth=synth, progress=say,
+                    extra={"spot_verifier": spot_summary})
+    summary["spot_verifier"] = spot_summary
     if args.json:
         print(json.dumps(summary))
     else:

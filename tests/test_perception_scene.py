@@ -1,0 +1,129 @@
+"""From network maps and laser frames to the SPEC §8 scene JSON (no trained weights needed)."""
+import numpy as np
+import pytest
+
+from perception.labels import LabelSpace
+from perception.pipeline import Perceiver
+from perception.predictor import Prediction
+from perception.scene_builder import instance_at
+from perception.spot import SpotStyle, draw_spot, wobble_path
+
+LABELS = LabelSpace(("cupX", "toolY"), ("handleP", "bodyQ", "tipR"))
+H, W = 96, 128
+
+
+def label_maps():
+    """Object 1 (cupX) on the left with parts 1/2, object 2 (toolY) on the right with 1/3."""
+    obj = np.zeros((H, W), np.uint8)
+    part = np.zeros((H, W), np.uint8)
+    obj[20:70, 10:50] = 1
+    part[20:70, 10:40] = 2
+    part[20:70, 40:50] = 1
+    obj[30:60, 70:120] = 2
+    part[30:60, 70:90] = 1
+    part[30:60, 90:120] = 3
+    return obj, part
+
+
+def soft(labels, n, p=0.8):
+    """Probability maps: ``p`` on the labelled class, the rest spread evenly."""
+    prob = np.full(labels.shape + (n,), (1 - p) / (n - 1), np.float32)
+    np.put_along_axis(prob, labels[..., None].astype(np.int64), p, axis=2)
+    return prob
+
+
+class FakePredictor:
+    """Stands in for the network: always the same maps, whatever the frame."""
+
+    def __init__(self):
+        self.labels = LABELS
+        obj, part = label_maps()
+        self.prediction = Prediction(soft(obj, 3, 0.9), soft(part, 4, 0.7))
+        self.spot_verifier = None
+
+    def predict(self, frame):
+        return self.prediction
+
+
+def test_instance_at_names_object_and_its_parts():
+    pred = FakePredictor().prediction
+    inst = instance_at(pred, 25.0, 40.0, LABELS)
+    assert inst.name == "cupX"
+    assert inst.confidence == pytest.approx(0.9, abs=1e-6)
+    assert set(inst.parts) == {"handleP", "bodyQ"}
+    assert inst.parts["bodyQ"] == pytest.approx(0.7, abs=1e-6)
+    assert inst.box == (10, 20, 50, 70)
+    assert instance_at(pred, 60.0, 80.0, LABELS) is None            # background
+
+
+def test_allowed_parts_drop_parts_the_ontology_does_not_give():
+    pred = FakePredictor().prediction
+    inst = instance_at(pred, 100.0, 45.0, LABELS, allowed_parts=lambda o: ("tipR",))
+    assert inst.name == "toolY" and set(inst.parts) == {"tipR"}
+
+
+def test_two_instances_of_one_class_are_separate():
+    obj, part = label_maps()
+    obj[80:90, 100:120] = 1      # a second cupX, far from the first
+    pred = Prediction(soft(obj, 3, 0.9), soft(part, 4, 0.7))
+    inst = instance_at(pred, 110.0, 85.0, LABELS)
+    assert inst.name == "cupX" and inst.box == (100, 80, 120, 90)
+
+
+def frames_pointing(points_per_object, rng):
+    base = np.full((H, W, 3), 100, np.uint8)
+    style = SpotStyle("red", 2.5, 4.5, 0.85, 0.85)
+    for aim, n in points_per_object:
+        if aim is None:
+            for _ in range(n):
+                yield base
+            continue
+        for p in wobble_path(aim, n, rng, sigma=0.7, jerk_p=0.0):
+            yield draw_spot(base, tuple(p), style)
+
+
+def test_perceiver_scene_lists_objects_in_attention_order():
+    rng = np.random.default_rng(0)
+    perceiver = Perceiver(FakePredictor(), dwell_frames=4, tolerance=1)
+    frames = frames_pointing([((100, 45), 8), (None, 3), ((25, 45), 8)], rng)
+    results = [perceiver.observe(f) for f in frames]
+    assert [r.selected for r in results if r.selected] == ["toolY", "cupX"]
+    scene = perceiver.scene()
+    assert [o["name"] for o in scene["objects"]] == ["toolY", "cupX"]
+    first = scene["objects"][0]
+    assert first["confidence"] == pytest.approx(0.9, abs=1e-3)
+    assert set(first["parts"]) == {"handleP", "tipR"}
+
+
+def test_perceiver_without_spot_or_on_background_selects_nothing():
+    rng = np.random.default_rng(1)
+    perceiver = Perceiver(FakePredictor(), dwell_frames=3)
+    for f in frames_pointing([(None, 5), ((60, 85), 6)], rng):   # (60, 85): background
+        perceiver.observe(f)
+    assert perceiver.scene() == {"objects": []}
+
+
+def test_scene_json_validates_against_the_rule_base():
+    """The perceiver's output is a valid SPEC §8 scene for names the rule base knows."""
+    from intent.rulebase import RuleBase
+    from intent.scene import Scene
+
+    rb = RuleBase.load()
+    obj, part = rb.objects[0], rb.default_parts(rb.objects[0])
+    labels = LabelSpace((obj,), tuple(part))
+    o_map, p_map = label_maps()
+    o_map = (o_map == 1).astype(np.uint8)
+    p_map = np.where(o_map == 1, 1, 0).astype(np.uint8)
+
+    class One(FakePredictor):
+        def __init__(self):
+            self.labels = labels
+            self.prediction = Prediction(soft(o_map, 2, 0.9), soft(p_map, len(part) + 1, 0.8))
+            self.spot_verifier = None
+
+    perceiver = Perceiver(One(), dwell_frames=3, allowed_parts=rb.default_parts)
+    for f in frames_pointing([((25, 45), 6)], np.random.default_rng(2)):
+        perceiver.observe(f)
+    scene = Scene.from_dict(perceiver.scene(), rb)
+    assert [o.name for o in scene.objects] == [obj]
+    assert set(scene.objects[0].parts) <= set(part)
