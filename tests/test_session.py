@@ -141,3 +141,19 @@ def test_scene_without_candidates_stops_instead_of_looping():
     result = run_session(reasoner, no_task, io.StringIO("y\n" * 3), lines.append, rounds=0)
     assert result.stopped == "empty" and len(result.rounds) == 1
     assert result.rounds[0].proposals == 0 and result.rounds[0].unsure
+
+
+def test_rank_cli_explain_and_evidence_policy(knife_scene):
+    point = json.loads(intent("rank", knife_scene, "--json").stdout)
+    assert set(point) == {"candidates", "unsure", "unsure_mu"}
+    discounted = json.loads(intent("rank", knife_scene, "--json", "--evidence",
+                                   "reliability").stdout)
+    bel = {c["task"]: c["bel"] for c in point["candidates"]}
+    for c in discounted["candidates"]:
+        assert c["bel"] < bel[c["task"]]       # discounting only removes belief
+    explain = intent("rank", knife_scene, "--explain")
+    assert explain.returncode == 0, explain.stderr
+    for text in ("r2 [0.8000, 1.0000]", "task(use, knife)", "⊗ evidence", "μ ="):
+        assert text in explain.stdout
+    refused = intent("rank", knife_scene, "--explain", "--mode", "task")
+    assert refused.returncode == 2 and "--explain" in refused.stderr

@@ -19,6 +19,9 @@ def add_arguments(parser) -> None:
                         help="fused: action sequences by D-S fusion of OT and OA (the "
                              "default); task: the focus group's tasks by OT marginal; "
                              "action: part-action atoms by OA marginal")
+    parser.add_argument("--evidence", choices=("point", "reliability"), default="point",
+                        help="fused mode: probabilities as point intervals [p, p] (default) "
+                             "or discounted by their source's reliability (docs/reasoning.md)")
     parser.add_argument("--explain", action="store_true",
                         help="fused mode: print each candidate's rule, evidence intervals, "
                              "conjunction and result")
@@ -37,7 +40,7 @@ def _describe(c: dict) -> str:
 def run(args) -> int:
     from intent.errors import IntentError
     from intent.reasoner import Reasoner
-    from intent.reasoning.fused import candidate_dicts
+    from intent.reasoning.fused import EvidencePolicy, candidate_dicts
     from intent.rulebase import RuleBase
     from intent.scene import Scene
 
@@ -46,7 +49,8 @@ def run(args) -> int:
     # The scene is validated before the profile is opened: a refused scene touches no file.
     rulebase = RuleBase.load(args.logic)
     scene = Scene.from_json_file(args.scene, rulebase)
-    reasoner = Reasoner(logic=rulebase, profile=args.profile, seed=args.seed)
+    reasoner = Reasoner(logic=rulebase, profile=args.profile, seed=args.seed,
+                        policy=EvidencePolicy(mode=args.evidence))
     if args.mode != "fused":
         candidates = reasoner.rank(scene, mode=args.mode)
         if args.json:

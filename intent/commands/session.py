@@ -10,6 +10,9 @@ def add_arguments(parser) -> None:
                         help="the user's profile file (created if missing)")
     parser.add_argument("--rounds", type=int, default=1, metavar="N",
                         help="time-steps to run (default 1; 0 = until end of input or q)")
+    parser.add_argument("--evidence", choices=("point", "reliability"), default="point",
+                        help="fused mode: probabilities as point intervals [p, p] (default) "
+                             "or discounted by their source's reliability (docs/reasoning.md)")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the tie-breaking RNG (default 0)")
 
@@ -20,6 +23,7 @@ def run(args) -> int:
 
     from intent.errors import IntentError
     from intent.reasoner import Reasoner
+    from intent.reasoning.fused import EvidencePolicy
     from intent.rulebase import RuleBase
     from intent.scene import Scene
     from intent.session import run_session
@@ -29,7 +33,8 @@ def run(args) -> int:
     # The scene is validated before the profile is opened: a refused scene touches no file.
     rulebase = RuleBase.load(args.logic)
     scene = Scene.from_json_file(args.scene, rulebase)
-    reasoner = Reasoner(logic=rulebase, profile=args.profile, seed=args.seed)
+    reasoner = Reasoner(logic=rulebase, profile=args.profile, seed=args.seed,
+                        policy=EvidencePolicy(mode=args.evidence))
     out = sys.stderr if args.json else sys.stdout
 
     def say(line: str) -> None:
