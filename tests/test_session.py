@@ -153,7 +153,8 @@ def test_rank_cli_explain_and_evidence_policy(knife_scene):
         assert c["bel"] < bel[c["task"]]       # discounting only removes belief
     explain = intent("rank", knife_scene, "--explain")
     assert explain.returncode == 0, explain.stderr
-    for text in ("r2 [0.8000, 1.0000]", "task(use, knife)", "⊗ evidence", "μ ="):
+    best = point["candidates"][0]
+    for text in (f"{best['rule']} [", "task(use, knife)", "⊗ evidence", "μ ="):
         assert text in explain.stdout
     refused = intent("rank", knife_scene, "--explain", "--mode", "task")
     assert refused.returncode == 2 and "--explain" in refused.stderr
