@@ -174,6 +174,26 @@ class Arm:
             q = np.clip(q + dq, self.lower, self.upper)
         return None
 
+    def collisions(self, q, ignore=()) -> set[int]:
+        """Non-robot geoms the arm would touch at joint angles ``q`` (scratch state), other
+        than those in ``ignore`` (a held object, which moves with the hand)."""
+        d = self._scratch
+        d.qpos[:] = self.data.qpos
+        d.qpos[self.qadr] = q
+        mujoco.mj_fwdPosition(self.model, d)
+        out = set()
+        for c in d.contact[: d.ncon]:
+            if c.dist > 0:
+                continue
+            for mine, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
+                if mine in self.robot_geoms and other not in self.robot_geoms \
+                        and other not in ignore:
+                    out.add(int(other))
+        return out
+
+    def collides(self, q, ignore=()) -> bool:
+        return bool(self.collisions(q, ignore))
+
     def reachable(self, pos, rot=None) -> bool:
         return self.solve_ik(pos, rot) is not None
 

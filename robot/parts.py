@@ -1,8 +1,8 @@
 """Where a functional part is: its points, centre, long axis and extent, from the simulation.
 
 The primitives aim at parts, not at objects, so they need each part's current geometry.
-A part is the set of its geoms; each box/cylinder/sphere geom contributes sample points on
-its surface (box corners, a ring of points on a cylinder's rims), transformed to the world
+A part is the set of its geoms; each box/cylinder/sphere geom contributes sample points
+(a 5×5×5 lattice through a box, rings of points on a cylinder's mantle), transformed to the world
 with the geom's current pose. From those points:
 
 * centre c = mean of the points;
@@ -53,13 +53,15 @@ def geom_points(model: mujoco.MjModel, data: mujoco.MjData, geom: int) -> np.nda
     size = model.geom_size[geom]
     kind = mujoco.mjtGeom(int(model.geom_type[geom]))
     if kind == mujoco.mjtGeom.mjGEOM_BOX:
-        local = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)],
-                         float) * size
+        # A 5×5×5 lattice (corners, edges, faces, inside): a long blade's middle counts.
+        ticks = np.linspace(-1.0, 1.0, 5)
+        local = np.array([[sx, sy, sz] for sx in ticks for sy in ticks for sz in ticks]) * size
     elif kind in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE):
         ang = np.linspace(0, 2 * math.pi, _RING, endpoint=False)
         ring = np.column_stack([size[0] * np.cos(ang), size[0] * np.sin(ang)])
         half = size[1] + (size[0] if kind == mujoco.mjtGeom.mjGEOM_CAPSULE else 0.0)
-        local = np.vstack([np.column_stack([ring, np.full(_RING, z)]) for z in (-half, half)])
+        local = np.vstack([np.column_stack([ring, np.full(_RING, z)])
+                           for z in np.linspace(-half, half, 3)])
     else:
         r = model.geom_rbound[geom] if kind != mujoco.mjtGeom.mjGEOM_SPHERE else size[0]
         local = np.vstack([np.eye(3) * r, -np.eye(3) * r])

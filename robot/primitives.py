@@ -50,7 +50,8 @@ PALM_ABOVE_TCP = 0.022     # m from the TCP up to the open knuckles' underside (
 HAND_HALF_LENGTH = 0.05    # m: fingers 2 and 3 reach ±0.045 m along the hand's x axis
 KNUCKLE_GAP = 0.044       # m between the open knuckles' inner faces
 HAND_OPENING = 0.085      # m: widest part the open fingertips go around (10.8 cm less margin)
-HAND_RADIUS = 0.05         # m: half-width of the closed fist, for pushes
+PUSH_LANE = 0.05           # m: half-width of the strip the closed fist sweeps
+PUSH_GAP = 0.07            # m from the fist's axis back from the part's near face at the start
 FREE_RADIUS = 0.11         # m kept free around the default place
 # The hand-over pose: in front of the user (who sits at −y beside the arm's base), at chest
 # height, within easy reach of their hand.
@@ -128,17 +129,29 @@ class Primitives:
         return self.data.xpos[body].copy(), self.data.xmat[body].reshape(3, 3).copy()
 
     def _label_names(self, geoms) -> str:
-        names = sorted({f"{p}({o})" if p else o
-                        for o, p in (self.world.geom_label(g) or ("?", None) for g in geoms)})
-        return ", ".join(names) or "nothing"
+        """``part(object)`` for labelled geoms, the geom's own name for anything else."""
+        names = set()
+        for g in geoms:
+            label = self.world.geom_label(g)
+            if label is None:
+                names.add(self.model.geom(g).name or f"geom {g}")
+            else:
+                names.add(f"{label[1]}({label[0]})" if label[1] else label[0])
+        return ", ".join(sorted(names)) or "nothing"
 
-    def _plan(self, poses, what: str):
+    def _plan(self, poses, what: str, free=(0,)):
         """Reachability of every pose of a primitive before moving: the first unreachable
-        one as a reason, else None."""
-        for name, pos, rot in poses:
-            if self.arm.solve_ik(pos, rot) is None:
+        one as a reason, else None. Poses whose index is in ``free`` must also be free of
+        contact between the arm and the world (an IK solution through the table is none)."""
+        for i, (name, pos, rot) in enumerate(poses):
+            q = self.arm.solve_ik(pos, rot)
+            if q is None:
                 return (f"{what}: {name} unreachable at "
                         f"({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f})")
+            held = frozenset(self._body_geoms(self.held[0])) if self.held else frozenset()
+            if i in free and self.arm.collides(q, held):
+                return (f"{what}: {name} at ({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}) puts "
+                        f"the arm into {self._label_names(self.arm.collisions(q, held))}")
         return None
 
     def _yaw_choices(self, axis):
@@ -170,7 +183,7 @@ class Primitives:
             centre = np.array([rim[0], rim[1], geo.centre[2]]) - 0.004 * np.append(inward, 0)
             axis = np.array([-inward[1], inward[0], 0.0])
         else:
-            centre = self._grasp_centre(obj, part, geo)
+            centre = geo.centre.copy()
         table_z = self.world.table_top_z
         # The open knuckles' inner faces are 0.023 m off the hand's axis: a part wider than
         # that must stay below them, so its top sets the height; a narrow one is taken at
@@ -181,9 +194,10 @@ class Primitives:
         z = max(table_z + FINGER_REACH_BELOW + TABLE_CLEARANCE, z)
         # A part low over another surface (a seat, a base plate) also keeps the tips clear.
         z = max(z, geo.bottom + FINGER_REACH_BELOW - 0.01)
+        centre, yaws = self._grasp_placement(obj, part, geo, axis, centre, z)
         target = np.array([centre[0], centre[1], z])
         plan = None
-        for rot in self._grasp_yaws(obj, part, axis, centre):
+        for rot in yaws:
             poses = [("pre-grasp", target + [0, 0, APPROACH], rot), ("grasp pose", target, rot),
                      ("lift", target + [0, 0, lift], rot)]
             plan = self._plan(poses, name)
@@ -235,43 +249,45 @@ class Primitives:
                                      f"{risen * 100:.1f} cm, slipped {slip * 1000:.1f} mm in "
                                      f"{HOLD_TIME:.0f} s", details)
 
-    def _grasp_yaws(self, obj, part, axis, centre):
-        """The two yaws across ``axis``; first the one that puts fingers 2 and 3 (which
-        straddle ±0.031 m along the hand's x) on the side where the rest of the object is,
-        so that the lone finger 1 never lands on another part (a hammer's handle)."""
-        choices = self._yaw_choices(axis)
-        geoms = set(self.world.part_geoms(obj, part))
-        rest = [g for g in self._body_geoms(obj) if g not in geoms]
-        if rest:
-            towards = P.points_of(self.model, self.data, rest).mean(axis=0) - centre
-            towards[2] = 0.0
-            if abs(float(towards @ np.cross([0, 0, 1.0], axis))) > 0.01:
-                choices.sort(key=lambda r: float(r[:, 1] @ towards))
-        return choices
+    def _grasp_placement(self, obj, part, geo: P.PartGeometry, axis, centre, z):
+        """Shift along the part's axis and hand yaws, best first, that keep the fingers'
+        sweep clear of the object's other geoms.
 
-    def _grasp_centre(self, obj, part, geo: P.PartGeometry) -> np.ndarray:
-        """Where along the part's axis to centre the hand so that fingers 2 and 3 (at
-        ±0.045 m along the hand's x) stay clear of the object's other geoms."""
+        In the hand's frame finger 1 closes from +y over x ∈ ±0.018 m and fingers 2 and 3
+        from −y over |x| ∈ [0.012, 0.050] m. A point of the rest of the object collides when
+        it lies in one of those sweeps (within 0.1 m across, in the fingertips' height band)
+        and is not shielded by the part itself (outside the part's span across, or beyond
+        its ends along the axis). Candidates: shifts across the part's length × both yaws;
+        fewest collisions win, then the smaller shift.
+        """
         geoms = set(self.world.part_geoms(obj, part))
         rest = [g for g in self._body_geoms(obj) if g not in geoms]
-        lo, hi = geo.span(geo.axis)
+        yaws = self._yaw_choices(axis)
         if not rest:
-            return geo.centre
-        pts = P.points_of(self.model, self.data, rest) - geo.centre
-        along, across = pts @ geo.axis, pts @ geo.across
-        near = np.abs(across) < 0.06
-        low_bound, high_bound = lo, hi
-        if np.any(near & (along <= 0)):
-            low_bound = max(lo, float(along[near & (along <= 0)].max()) + HAND_HALF_LENGTH)
-        if np.any(near & (along > 0)):
-            high_bound = min(hi, float(along[near & (along > 0)].min()) - HAND_HALF_LENGTH)
-        if low_bound <= high_bound:
-            shift = min(max(0.0, low_bound), high_bound) if low_bound > 0 or high_bound < 0 \
-                else 0.0
-        else:                              # no clear slot: the middle of what is left
-            shift = 0.5 * (low_bound + high_bound)
-        shift = float(np.clip(shift, lo, hi))
-        return geo.centre + shift * geo.axis
+            return centre, yaws
+        lo, hi = geo.span(axis)
+        lo_c, hi_c = geo.span(np.cross([0.0, 0.0, 1.0], axis))
+        pts = P.points_of(self.model, self.data, rest) - centre
+        band = np.abs(pts[:, 2] - (z - centre[2]) + 0.005) < 0.035
+        pts = pts[band]
+        shifts = sorted(set(np.round(np.linspace(lo + 0.01, hi - 0.01, 9), 4)) | {0.0},
+                        key=abs) if hi - lo > 0.02 else [0.0]
+        best = None
+        for shift in shifts:
+            for rot in yaws:
+                rel = pts - shift * axis
+                a, c = rel @ rot[:, 0], rel @ rot[:, 1]
+                shielded = (c > lo_c - 0.003) & (c < hi_c + 0.003) & \
+                    (a + shift > lo) & (a + shift < hi)
+                f1 = (c > 0) & (c < 0.1) & (np.abs(a) < 0.018)
+                f23 = (c < 0) & (c > -0.1) & (np.abs(a) > 0.012) & (np.abs(a) < 0.050)
+                hits = int(np.sum((f1 | f23) & ~shielded))
+                key = (hits, abs(shift))
+                if best is None or key < best[0]:
+                    best = (key, shift, rot)
+        _, shift, rot = best
+        other = [r for r in yaws if r is not rot]
+        return centre + shift * axis, [rot] + other
 
     def _relative_to_hand(self, obj: str) -> np.ndarray:
         pos, rot = self.arm.tcp_pose()
@@ -384,44 +400,67 @@ class Primitives:
 
     # --- push ------------------------------------------------------------------------------
     def push(self, obj: str, part: str, distance: float = PUSH_DISTANCE) -> Result:
+        """Push the object by its part ``distance`` metres along the floor or table.
+
+        Direction: of 16 headings (radially away from the arm's base first, then fanning
+        out, the part's own axes included), the first whose lane — the strip the closed fist
+        sweeps, aimed through the object's centre of mass as far as the part allows — meets
+        the named part before any other geom of the object, and whose poses are reachable
+        and collision-free. The fist approaches until it touches the object, then pushes
+        ``distance`` further; success is judged on the centre of mass.
+        """
         name = f"push {part}({obj})"
         if self.held is not None:
             return Result("push", False, f"{name}: the hand holds {self.held[0]}")
         geoms = set(self.world.part_geoms(obj, part))
         geo = self._geometry(obj, part)
         body_geoms = self._body_geoms(obj)
+        body = self.world.object_body(obj)
         rest = [g for g in body_geoms if g not in geoms]
         rest_pts = P.points_of(self.model, self.data, rest) if rest else np.zeros((0, 3))
-        radial = geo.centre[:2] / np.linalg.norm(geo.centre[:2])
-        base_angle = math.atan2(radial[1], radial[0])
+        com = self.data.subtree_com[body].copy()
         floor = self.world.table_top_z if geo.bottom > self.world.table_top_z - 0.05 else 0.0
-        z = max(floor + FINGER_REACH_BELOW + 0.008, min(geo.centre[2], geo.top - 0.005))
-        plan, chosen = None, None
-        for offset in (0.0, 0.5, -0.5, 1.0, -1.0):          # radial first, then fanning out
-            ang = base_angle + offset
-            d = np.array([math.cos(ang), math.sin(ang), 0.0])
+        radial = math.atan2(geo.centre[1], geo.centre[0])
+        headings = [radial + k * math.pi / 8 for k in range(16)]
+        headings += [math.atan2(geo.axis[1], geo.axis[0]) + k * math.pi / 2 for k in range(4)]
+        headings.sort(key=lambda h: abs(C.wrap(h - radial)))
+        chosen, plan = None, None
+        self.arm.close_hand(timeout=0.6)      # plan with the fist the push is made with
+        for heading in headings:
+            d = np.array([math.cos(heading), math.sin(heading), 0.0])
             v = np.cross([0.0, 0.0, 1.0], d)
-            lo, _ = geo.span(d)
-            # the lane the fist sweeps must meet this part before any other part
+            v_lo, v_hi = geo.span(v)
+            com_v = float((com - geo.centre) @ v)
+            lateral = (float(np.clip(com_v, v_lo + 0.03, v_hi - 0.03))
+                       if v_hi - v_lo > 0.06 else 0.5 * (v_lo + v_hi))
+            aim = geo.centre + lateral * v
+            near_face = geo.span(d)[0] - (aim - geo.centre) @ d
+            z = max(floor + FINGER_REACH_BELOW + 0.006, min(geo.centre[2], geo.top - 0.005))
             if len(rest_pts):
-                rel = rest_pts - geo.centre
-                lane = (np.abs(rel @ v) < HAND_RADIUS) & (rel @ d < lo + 0.01)
-                lane &= rel[:, 2] < z - geo.centre[2] + 0.05
-                if np.any(lane):
-                    continue
-            start = geo.centre + (lo - HAND_RADIUS - 0.02) * d
+                rel = rest_pts - aim
+                lane = (np.abs(rel @ v) < PUSH_LANE) & (rel @ d < near_face + 0.005)
+                blocking = lane & (rest_pts[:, 2] > z - FINGER_REACH_BELOW)
+                if np.any(blocking):
+                    # Over the obstacle if the part stands above it (a switch's rocker).
+                    z = float(rest_pts[blocking, 2].max()) + FINGER_REACH_BELOW + 0.003
+                    if z - FINGER_REACH_BELOW > geo.top - 0.003:
+                        continue
+            start = aim + (near_face - PUSH_GAP) * d
             start[2] = z
-            end = start + (0.02 + distance + 0.012) * d
-            rot = C.top_down(v[:2])
+            # The closed fist's flat side leads: fingers 2 and 3 side by side along the
+            # hand's x (knuckle and tip both ~0.035 m out), not the knuckles that stick out
+            # 0.047 m along −y and meet an edge before the fingertips do.
+            rot = C.top_down(d[:2])
             plan = self._plan([("above the push start", start + [0, 0, APPROACH], rot),
-                               ("push start", start, rot), ("push end", end, rot)], name)
+                               ("push start", start, rot),
+                               ("push end", start + (PUSH_GAP + distance + 0.02) * d, rot)],
+                              name, free=(0, 1))
             if plan is None:
-                chosen = (d, v, start, end, rot)
+                chosen = (d, v, start, rot)
                 break
         if chosen is None:
             return Result("push", False, plan or f"{name}: no approach reaches {part} first")
-        d, v, start, end, rot = chosen
-        self.arm.close_hand(timeout=0.6)
+        d, v, start, rot = chosen
         motion = self.arm.move_to(start + [0, 0, APPROACH], rot, what="above the push start")
         if not motion.ok:
             return Result("push", False, f"{name}: {motion.reason}")
@@ -430,40 +469,36 @@ class Primitives:
         if not motion.ok or motion.stopped_by_guard:
             touched = self._hand_contacts()
             self._retreat()
-            return Result("push", False, f"{name}: the hand hit {self._label_names(touched)} "
-                                         f"before the push")
-        first: list[int] = []
+            why = motion.reason if not motion.ok else \
+                f"the hand hit {self._label_names(touched)} before the push"
+            return Result("push", False, f"{name}: {why}")
         body_set = frozenset(body_geoms)
-
-        def record_first():
-            if not first:
-                hit = self._hand_contacts() & body_set
-                if hit:
-                    first.extend(sorted(hit))
-        self.arm.step_hooks.append(record_first)
-        pos0, rot0 = self._object_pose(obj)
-        try:
-            self.arm.move_line(end, rot, speed=0.05, what="push end")
-        finally:
-            self.arm.step_hooks.remove(record_first)
+        motion = self.arm.move_line(start + (PUSH_GAP + 0.03) * d, rot, speed=0.05,
+                                    guard=lambda: bool(self._hand_contacts() & body_set),
+                                    what="approach")
+        first = sorted(self._hand_contacts() & body_set)
+        if not first:
+            self._retreat()
+            return Result("push", False, f"{name}: the hand never touched {obj}")
+        com0, rot0 = self.data.subtree_com[body].copy(), self._object_pose(obj)[1]
+        here = self.arm.tcp_pose()[0]
+        self.arm.move_line(here + distance * d, rot, speed=0.05, what="push end")
+        back = self.arm.tcp_pose()[0] - 0.02 * d
+        self.arm.move_line(back, rot, speed=0.05, what="back off")
         self._retreat(0.08)
         self.arm.wait(0.3)
-        pos1, rot1 = self._object_pose(obj)
-        along = float((pos1 - pos0) @ d)
-        sideways = float(abs((pos1 - pos0) @ v))
+        com1, rot1 = self.data.subtree_com[body].copy(), self._object_pose(obj)[1]
+        along = float((com1 - com0) @ d)
+        sideways = float(abs((com1 - com0) @ v))
         tilt = math.acos(float(np.clip(rot1[:, 2] @ rot0[:, 2], -1, 1)))
-        first_part = bool(first) and all(g in geoms for g in first)
         details = {"moved": along, "sideways": sideways, "tilt_deg": math.degrees(tilt)}
-        ok = (first_part and along >= PUSH_FRACTION * distance and sideways < PUSH_SIDEWAYS
-              and tilt < PUSH_TILT)
-        summary = (f"moved {along * 100:.1f} cm of {distance * 100:.0f} cm, "
-                   f"{sideways * 100:.1f} cm sideways, tilted {math.degrees(tilt):.1f} deg")
-        if not first:
-            return Result("push", False, f"{name}: the hand never touched {obj}", details)
-        if not first_part:
+        if not all(g in geoms for g in first):
             return Result("push", False, f"{name}: first contact on "
                                          f"{self._label_names(first)}, not {part}", details)
-        return Result("push", ok, f"{name}: {summary}", details)
+        ok = along >= PUSH_FRACTION * distance and sideways < PUSH_SIDEWAYS and tilt < PUSH_TILT
+        return Result("push", ok, f"{name}: moved {along * 100:.1f} cm of "
+                                  f"{distance * 100:.0f} cm, {sideways * 100:.1f} cm sideways, "
+                                  f"tilted {math.degrees(tilt):.1f} deg", details)
 
     # --- press -----------------------------------------------------------------------------
     def press(self, obj: str, part: str) -> Result:
@@ -513,7 +548,10 @@ class Primitives:
                 touched[0] = True
         self.arm.step_hooks.append(watch)
         try:
-            self.arm.move_line(bottom, rot, speed=0.03, what="press")
+            # Stop pushing once the button bottoms out (95 % of its travel): pressing on
+            # would only drive it through its soft joint limit.
+            self.arm.move_line(bottom, rot, speed=0.03, what="press",
+                               guard=lambda: deepest[0] >= 0.95 * travel_range)
             self.arm.wait(0.2)
             self.arm.move_line(above + [0, 0, 0.04], rot, speed=0.08, what="release")
         finally:

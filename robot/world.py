@@ -38,7 +38,7 @@ BASE_POS = (0.0, 0.0, TABLE_TOP_Z)   # the arm's base frame, on the table's near
 # comfortably from its base (radius 0.25–0.6 m in front of it). Floor objects stand beside the
 # table on the side away from the user (who sits at −y).
 TABLE_REGION = ((0.25, 0.58), (-0.32, 0.32))    # x range, y range (m)
-FLOOR_REGION = ((0.22, 0.34), (0.64, 0.70))
+FLOOR_REGION = ((0.02, 0.12), (0.56, 0.60))   # a chair's seat slides under the table edge
 CLEARANCE = 0.03          # m kept free between footprints, room for the fingers
 
 # Names of the robot's elements after composition (the arm's file names, prefixed).
@@ -70,8 +70,14 @@ HOME_QPOS = (2.678, 3.179, 0.989, 3.443, -1.113, 2.980)
 
 # Contact model for objects, fingers and the table: elliptic cones with torsional friction
 # (condim 4) so a three-finger friction grasp holds without any weld.
-OBJECT_FRICTION = (1.0, 0.02, 0.0001)
-FINGER_FRICTION = (1.5, 0.02, 0.0001)
+# Sliding friction 0.5 (wood, ceramic, plastic on a wooden table): high enough that nothing
+# creeps, low enough that a tall cup pushed at mid-height slides rather than tips
+# (it tips when μ·h > r). Finger contacts take the fingers' higher coefficient (MuJoCo
+# uses the larger of the two geoms' values).
+OBJECT_FRICTION = (0.5, 0.02, 0.0001)
+# Fingers add rolling friction (condim 6): a part held at one end (a hammer by its head)
+# pivots about the axis through the contacts unless the contacts resist rolling.
+FINGER_FRICTION = (1.5, 0.02, 0.002)
 
 _GEOM_NAME = re.compile(r"^(?P<object>[^/]+)/(?P<name>[A-Za-z_]+?)(?P<k>\d*)$")
 
@@ -229,10 +235,11 @@ def _set_physics(spec: mujoco.MjSpec) -> None:
 
 
 def _add_scenery(spec: mujoco.MjSpec, shadows: bool) -> None:
-    # Floor friction 0.5 (tiles): a chair slides when the arm pushes it.
+    # Floor friction 0.2 (chair glides on smooth tiles): a chair pushed at its seat slides
+    # rather than tips (it tips when μ·h exceeds half its leg base: 0.2·0.5 < 0.11 m).
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE,
                             size=[3, 3, 0.05], rgba=[0.55, 0.6, 0.65, 1],
-                            friction=[0.5, 0.005, 0.0001])
+                            friction=[0.2, 0.005, 0.0001], priority=1)   # its own friction wins
     for pos, direction in (((0.3, -0.6, 2.2), (0.0, 0.3, -1.0)),
                            ((0.8, 0.8, 2.0), (-0.3, -0.3, -1.0))):
         spec.worldbody.add_light(pos=list(pos), dir=list(direction), castshadow=shadows,
@@ -328,7 +335,7 @@ def _attach_jaco(spec: mujoco.MjSpec) -> None:
         act.ctrlrange = [FINGER_OPEN, FINGER_CLOSED]
     for geom in spec.geoms:
         if geom.name.startswith(ARM_PREFIX + "hand_finger"):
-            geom.condim = 4
+            geom.condim = 6
             geom.friction = list(FINGER_FRICTION)
 
 

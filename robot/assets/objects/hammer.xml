@@ -10,8 +10,8 @@
   <worldbody>
     <body name="hammer">
       <freejoint name="hammer/free"/>
-      <geom name="hammer/holdingPart" type="box" size="0.07 0.012 0.012" pos="-0.03 0 0.012" mass="0.08" rgba="0.6 0.4 0.2 1"/>
-      <geom name="hammer/poundingPart" type="box" size="0.015 0.045 0.02" pos="0.055 0 0.02" mass="0.15" rgba="0.3 0.3 0.35 1"/>
+      <geom name="hammer/holdingPart" type="box" size="0.07 0.012 0.012" pos="-0.03 0 0.012" mass="0.04" rgba="0.6 0.4 0.2 1"/>
+      <geom name="hammer/poundingPart" type="box" size="0.015 0.045 0.02" pos="0.055 0 0.02" mass="0.12" rgba="0.3 0.3 0.35 1"/>
     </body>
   </worldbody>
 </mujoco>
