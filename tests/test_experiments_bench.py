@@ -1,0 +1,11 @@
+"""``intent bench``'s reproduction_s: the whole SPEC §6 run, timed (quick: one seed)."""
+from intent import bench
+
+
+def test_reproduction_s_times_the_whole_run(tmp_path, monkeypatch):
+    monkeypatch.setattr(bench.tempfile, "mkdtemp", lambda prefix="": str(tmp_path))
+    result = bench.run(["reproduction_s"], quick=True)
+    assert set(result) == {"reproduction_s"}
+    assert 0.0 < result["reproduction_s"] < 600.0
+    out = tmp_path / "experiments"
+    assert (out / "report.md").exists() and (out / "fig13_ablation.png").exists()
