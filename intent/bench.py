@@ -23,10 +23,12 @@ Method (SPEC §11):
   ``update_rerank_profile_ms`` — the same with a profile, so each yes is also saved
   atomically (tmp, fsync, rename) before the re-rank: disk-bound.
 
-Timing is wall-clock (``time.perf_counter``), medians of repeats, on one core.
+Timing is wall-clock (``time.perf_counter``), medians of repeats, on one core; first-rank
+timings collect the garbage before and pause the collector during the call (as ``timeit``).
 """
 from __future__ import annotations
 
+import gc
 import random
 import statistics
 import tempfile
@@ -77,6 +79,22 @@ class BenchContext:
 
 def _median_ms(times: list[float]) -> float:
     return 1000.0 * statistics.median(times)
+
+
+def _timed(fn, *args) -> float:
+    """Seconds of one call, measured as ``timeit`` does: the garbage collected before and
+    the collector off during the call (a 10,000-instance rule base makes a collection
+    pass long, which would otherwise land at random in one of the timed runs)."""
+    gc.collect()
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        t0 = time.perf_counter()
+        fn(*args)
+        return time.perf_counter() - t0
+    finally:
+        if enabled:
+            gc.enable()
 
 
 # ---- one rank: engine -> D-S -> ordering ---------------------------------------------------
@@ -296,9 +314,7 @@ def miss_ms(ctx: BenchContext) -> dict:
             if len(set(names)) < size:
                 names = list(rb.objects[:size])
             scene = _scene(rb, names)
-            t0 = time.perf_counter()
-            first_rank(engine, scene)
-            times.append(time.perf_counter() - t0)
+            times.append(_timed(first_rank, engine, scene))
         out[str(size)] = _median_ms(times)
     return out
 
@@ -314,12 +330,10 @@ def ontology_ms(ctx: BenchContext) -> dict:
         rb = _extended_rulebase(ctx, size)
         scene_object = ctx.flagship
         times = []
-        for _ in range(ctx.repeats(5, 2)):
+        for _ in range(ctx.repeats(7, 2)):
             engine = Engine(rb)               # database prepared beforehand
             scene = _scene(rb, [scene_object])
-            t0 = time.perf_counter()
-            first_rank(engine, scene)
-            times.append(time.perf_counter() - t0)
+            times.append(_timed(first_rank, engine, scene))
         out[str(size)] = _median_ms(times)
     out["ratio"] = out[str(sizes[-1])] / out[str(sizes[0])]
     return out
