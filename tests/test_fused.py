@@ -180,3 +180,15 @@ def test_fast_conjunction_equals_ds_composition():
     again = ds.modus_ponens(slow, ds.Interval(0.8, 1.0))
     assert (c.bel, c.pl) == pytest.approx((again.bel, again.pl), abs=1e-15)
     assert c.mu == pytest.approx(ds.confidence(c.bel, c.pl), abs=1e-15)
+
+
+def test_weak_candidates_are_ordered_not_tied():
+    # μ ≈ d²/(2 ln 2): at Bel ~ 1e-7 signed μ is ~1e-15, below any rounding of ties; the
+    # ranking still follows Bel.
+    faint = Marginals(tasks={(G, "grasp"): 2e-7, (G, "pass"): 1e-7},
+                      actions={("knife", "holdingPart", "grasp"): 1.0,
+                               ("knife", "cuttingPart", "grasp"): 1.0})
+    for seed in range(20):
+        ranked = rank_fused([PASS, GRASP], KNIFE, faint, rng=random.Random(seed))
+        assert [c.instance.task for c in ranked] == ["grasp", "pass"]
+        assert ranked[0].direction > ranked[1].direction > 0

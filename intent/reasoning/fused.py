@@ -17,7 +17,10 @@ propositions), ``E = ⊗_i [α_i, β_i] = [∏ α_i, ∏ β_i]``, and the rule `
 
 Candidates are ordered by the signed confidence ``sign(q − ½)·μ(Bel, Pl)`` with
 ``q = Pl / (1 + Pl − Bel)`` (paper Eq. 3); with the paper's rules (β_R = 1) that orders like
-Bel.  Exact ties are broken uniformly at random by the caller's seeded RNG (SPEC §6.2).
+Bel.  The sort key is signed μ's monotone argument ``d = 2q − 1`` (``ds.direction``): the
+same order, but μ ≈ d²/(2 ln 2) near 0 would round distinct weak candidates (Bel ≲ 1e-6)
+into false ties.  Exact ties are broken uniformly at random by the caller's seeded RNG
+(SPEC §6.2).
 
 How a probability becomes an interval is :class:`EvidencePolicy`'s one job; the choices
 are written down in ``docs/reasoning.md``.
@@ -40,7 +43,7 @@ from intent.errors import IntentError
 #: rule (e.g. a task of p ≈ 0.3 on perfectly detected parts).
 UNSURE_MU = 0.01
 
-#: Ties: signed μ values equal to this many decimals are one tie (float noise is no evidence).
+#: Ties: directions d equal to this many decimals are one tie (float noise is no evidence).
 _TIE_DECIMALS = 12
 
 
@@ -160,6 +163,7 @@ class FusedCandidate:
     pl: float
     mu: float
     signed_mu: float
+    direction: float     # d = 2q − 1 in [−1, 1]: orders exactly like signed_mu
 
     def to_dict(self, rank: int) -> dict:
         """The SPEC §8 candidate: rank, rule, task, objects, steps, bel, pl, mu."""
@@ -302,7 +306,8 @@ def fuse(instance, scene, marginals, *, policy: EvidencePolicy = EvidencePolicy(
     result = ds.modus_ponens(antecedent, _rule_interval(tuple(instance.interval)), form=mp_form)
     bel, pl = float(result.bel), float(result.pl)
     signed = float(ds.signed_confidence(result))
-    return FusedCandidate(instance, tuple(evidence), antecedent, bel, pl, abs(signed), signed)
+    return FusedCandidate(instance, tuple(evidence), antecedent, bel, pl, abs(signed), signed,
+                          float(ds.direction(result)))
 
 
 def rank_fused(instances: Sequence, scene, marginals, *, rng: random.Random,
@@ -325,7 +330,7 @@ def rank_fused(instances: Sequence, scene, marginals, *, rng: random.Random,
             fused.append(c)
     keys = [rng.random() for _ in fused]
     order = sorted(range(len(fused)),
-                   key=lambda k: (-round(fused[k].signed_mu, _TIE_DECIMALS), keys[k]))
+                   key=lambda k: (-round(fused[k].direction, _TIE_DECIMALS), keys[k]))
     return [fused[k] for k in order]
 
 
