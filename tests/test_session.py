@@ -158,3 +158,13 @@ def test_rank_cli_explain_and_evidence_policy(knife_scene):
         assert text in explain.stdout
     refused = intent("rank", knife_scene, "--explain", "--mode", "task")
     assert refused.returncode == 2 and "--explain" in refused.stderr
+
+
+def test_quit_stops_and_keeps_earlier_yes():
+    reasoner = Reasoner()
+    lines = []
+    result = run_session(reasoner, KNIFE, io.StringIO("y\nn\nq\ny\n"), lines.append, rounds=0)
+    assert result.stopped == "quit"
+    assert [r.proposals for r in result.rounds] == [1, 2]
+    assert result.rounds[0].accepted["task"] == "use" and result.rounds[1].accepted is None
+    assert reasoner.learner.feedback_count(("knife",)) == 1
