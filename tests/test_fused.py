@@ -192,3 +192,35 @@ def test_weak_candidates_are_ordered_not_tied():
         ranked = rank_fused([PASS, GRASP], KNIFE, faint, rng=random.Random(seed))
         assert [c.instance.task for c in ranked] == ["grasp", "pass"]
         assert ranked[0].direction > ranked[1].direction > 0
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+unit = st.floats(min_value=0.0, max_value=1.0, allow_nan=False)
+
+
+@settings(max_examples=150, deadline=None)
+@given(conf=unit, hold=unit, blade=unit, p_use=unit, p_grasp=unit, p_pass=unit,
+       a_grasp=unit, a_cut=unit, a_blade=unit, r=unit, rule_bel=unit, seed=st.integers(0, 99))
+def test_fused_invariants(conf, hold, blade, p_use, p_grasp, p_pass, a_grasp, a_cut, a_blade,
+                          r, rule_bel, seed):
+    scene = Scene((Obj("knife", conf, {"holdingPart": hold, "cuttingPart": blade}),))
+    marg = Marginals(tasks={(G, "use"): p_use, (G, "grasp"): p_grasp, (G, "pass"): p_pass},
+                     actions={("knife", "holdingPart", "grasp"): a_grasp,
+                              ("knife", "cuttingPart", "cutWith"): a_cut,
+                              ("knife", "cuttingPart", "grasp"): a_blade})
+    instances = [Instance(i.rule, i.task, i.objects, i.parts, i.actions, i.steps,
+                          (rule_bel, 1.0)) for i in (USE, GRASP, PASS)]
+    point = rank_fused(instances, scene, marg, rng=random.Random(seed))
+    assert len(point) == 3
+    for c in point:
+        assert 0.0 <= c.bel <= c.pl <= 1.0 and 0.0 <= c.mu <= 1.0
+        assert c.mu == pytest.approx(abs(c.signed_mu))
+    keys = [round(c.direction, 12) for c in point]   # equal to 12 decimals: a tie
+    assert keys == sorted(keys, reverse=True)
+    # Discounting never adds belief: every candidate's Bel under "reliability" <= point Bel.
+    policy = EvidencePolicy(mode="reliability", detection_reliability=r,
+                            action_reliability=r, prior_reliability=r)
+    bel = {c.instance.task: c.bel for c in point}
+    for c in rank_fused(instances, scene, marg, rng=random.Random(seed), policy=policy):
+        assert c.bel <= bel[c.instance.task] + 1e-12
