@@ -1,0 +1,93 @@
+"""The experiment configuration of ``intent robot-eval`` (data only).
+
+Which (object, part) each primitive is tried on — the parts that afford the action in the
+rule base's OA relations (SPEC §3, reconstruction of Table 2) for the objects that have
+them — and the SPEC §4 rows to run as whole tasks, with their expected (E3) sequences in
+the SPEC §8 step form. This is an experiment config, the one place in ``robot`` that names
+objects and tasks; the primitives and the executor know none of them.
+"""
+
+GRASP = (
+    ("knife", "holdingPart"), ("knife", "cuttingPart"),
+    ("hammer", "holdingPart"), ("hammer", "poundingPart"),
+    ("scoop", "holdingPart"), ("scoop", "scoopingPart"),
+    ("toothbrush", "holdingPart"), ("toothbrush", "brushingPart"),
+    ("remote", "holdingPart"),
+    ("mug", "holdingPart"), ("mug", "containingPart"),
+    ("cup", "containingPart"), ("bowl", "containingPart"), ("can", "containingPart"),
+    ("bottle", "holdingPart"), ("bottle", "containingPart"),
+)
+
+# (object grasped, part grasped, destination object, destination part); "default" is the
+# robot's own free place on the table.
+PLACE_ON = (
+    ("knife", "holdingPart", "default", None),
+    ("remote", "holdingPart", "default", None),
+    ("mug", "holdingPart", "default", None),
+    ("knife", "holdingPart", "table", "supportingPart"),
+    ("toothbrush", "holdingPart", "chair", "supportingPart"),
+    ("can", "containingPart", "table", "supportingPart"),
+)
+
+PUSH = (
+    ("remote", "holdingPart"), ("knife", "holdingPart"), ("mug", "containingPart"),
+    ("chair", "supportingPart"), ("switch", "buttonPart"), ("cup", "containingPart"),
+    ("hammer", "poundingPart"), ("can", "containingPart"), ("bowl", "containingPart"),
+    ("scoop", "scoopingPart"), ("toothbrush", "brushingPart"), ("bottle", "containingPart"),
+)
+
+PRESS = (("remote", "buttonPart"), ("switch", "buttonPart"))
+
+# Tasks whose sequence ends with the object handed to the user.
+HAND_OVER_TASKS = ("pass",)
+
+
+def _step(action, obj, part, target=None):
+    return {"action": action, "object": obj, "part": part,
+            "target": None if target is None else {"object": target[0], "part": target[1]}}
+
+
+_DEFAULT = ("default", None)
+
+# SPEC §4: (objects in attention order, task, expected sequence).
+TASKS = (
+    (("chair",), "place", [_step("placeOn", "chair", "supportingPart")]),
+    (("chair",), "push", [_step("push", "chair", "supportingPart")]),
+    (("remote",), "pass", [_step("grasp", "remote", "holdingPart")]),
+    (("remote",), "grasp", [_step("grasp", "remote", "holdingPart")]),
+    (("remote",), "place", [_step("grasp", "remote", "holdingPart"),
+                            _step("placeOn", "remote", None, _DEFAULT)]),
+    (("remote",), "push", [_step("push", "remote", "holdingPart")]),
+    (("remote",), "press", [_step("press", "remote", "buttonPart")]),
+    (("mug",), "pass", [_step("grasp", "mug", "containingPart")]),
+    (("mug",), "pourOut", [_step("grasp", "mug", "holdingPart"),
+                           _step("pourWith", "mug", "containingPart")]),
+    (("mug",), "grasp", [_step("grasp", "mug", "holdingPart")]),
+    (("mug",), "place", [_step("grasp", "mug", "holdingPart"),
+                         _step("placeOn", "mug", None, _DEFAULT)]),
+    (("mug",), "push", [_step("push", "mug", "containingPart")]),
+    (("mug",), "pourIn", [_step("pourWith", "mug", "containingPart")]),
+    (("mug",), "insertIn", [_step("insertInTo", "mug", "containingPart")]),
+    (("knife",), "pass", [_step("grasp", "knife", "cuttingPart")]),
+    (("knife",), "use", [_step("grasp", "knife", "holdingPart"),
+                         _step("cutWith", "knife", "cuttingPart")]),
+    (("knife",), "grasp", [_step("grasp", "knife", "holdingPart")]),
+    (("knife",), "place", [_step("grasp", "knife", "holdingPart"),
+                           _step("placeOn", "knife", None, _DEFAULT)]),
+    (("knife",), "push", [_step("push", "knife", "holdingPart")]),
+    (("knife", "table"), "use", [_step("grasp", "knife", "holdingPart"),
+                                 _step("cutWith", "knife", "cuttingPart",
+                                       ("table", "supportingPart"))]),
+    (("knife", "table"), "place", [_step("grasp", "knife", "holdingPart"),
+                                   _step("placeOn", "knife", None,
+                                         ("table", "supportingPart"))]),
+    (("bottle", "mug"), "pourOut", [_step("grasp", "bottle", "holdingPart"),
+                                    _step("pourWith", "bottle", "containingPart",
+                                          ("mug", "containingPart"))]),
+    (("bottle", "mug"), "pourIn", [_step("grasp", "mug", "holdingPart"),
+                                   _step("pourWith", "mug", "containingPart",
+                                         ("bottle", "containingPart"))]),
+    (("bottle", "mug"), "insertIn", [_step("grasp", "bottle", "holdingPart"),
+                                     _step("insertInTo", "bottle", None,
+                                           ("mug", "containingPart"))]),
+)

@@ -1,0 +1,154 @@
+"""Success rates of the primitives and of whole tasks over seeded random placements.
+
+Trial ``i`` of a primitive or task builds a fresh world with seed ``seed + i`` (the objects
+placed at random on the table), runs the action, and counts its success check. Primitive
+trials cycle through the (object, part) pairs of :mod:`robot.eval_config`; the result keeps
+per-pair counts, so a grasp's rate is also shown per part grasped. ``placeOn`` needs the
+object in the hand first: a trial whose set-up grasp fails is counted under
+``setup_failures`` and not as a placeOn trial.
+
+The real-time factor is simulated time over wall-clock time of everything the controller
+did (planning, IK, physics), world building excluded.
+"""
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+from robot import eval_config as CFG
+from robot import executor as E
+from robot import world as W
+
+
+def _world(objects, seed):
+    return W.build_world(objects=tuple(dict.fromkeys(objects)), seed=seed, arm=True)
+
+
+class _Tally:
+    def __init__(self):
+        self.trials = 0
+        self.successes = 0
+        self.setup_failures = 0
+        self.by_target: dict[str, dict] = {}
+        self.failures: list[str] = []
+
+    def add(self, key: str, success: bool, reason: str) -> None:
+        self.trials += 1
+        self.successes += bool(success)
+        entry = self.by_target.setdefault(key, {"trials": 0, "successes": 0})
+        entry["trials"] += 1
+        entry["successes"] += bool(success)
+        if not success:
+            self.failures.append(reason)
+
+    def as_dict(self, keep_failures: int = 5) -> dict:
+        out = {"trials": self.trials, "successes": self.successes,
+               "rate": self.successes / self.trials if self.trials else None,
+               "by_target": self.by_target, "failures": self.failures[:keep_failures]}
+        if self.setup_failures:
+            out["setup_failures"] = self.setup_failures
+        return out
+
+
+class Evaluation:
+    """Accumulates trials and the simulation/wall time they took."""
+
+    def __init__(self, seed: int = 0, progress: Callable[[str], None] | None = None):
+        self.seed = seed
+        self.sim_time = 0.0
+        self.wall_time = 0.0
+        self.progress = progress or (lambda _msg: None)
+
+    def _execute(self, objects, steps, seed, hand_over=False):
+        executor = E.Executor(_world(objects, seed), seed=seed)
+        results = executor.run(steps, hand_over=hand_over)
+        self.sim_time += executor.arm.sim_time
+        self.wall_time += executor.wall_time
+        return results
+
+    # --- primitives ------------------------------------------------------------------------
+    def primitive(self, name: str, trials: int) -> dict:
+        tally = _Tally()
+        table = {"grasp": CFG.GRASP, "placeOn": CFG.PLACE_ON, "push": CFG.PUSH,
+                 "press": CFG.PRESS}[name]
+        for i in range(trials):
+            seed = self.seed + i
+            entry = table[i % len(table)]
+            if name == "placeOn":
+                obj, part, dest, dest_part = entry
+                objects = (obj,) if dest == E.DEFAULT_PLACE else (obj, dest)
+                steps = [{"action": "grasp", "object": obj, "part": part, "target": None},
+                         {"action": "placeOn", "object": obj, "part": None,
+                          "target": {"object": dest, "part": dest_part}}]
+                results = self._execute(objects, steps, seed)
+                if not results[0]["success"]:
+                    tally.setup_failures += 1
+                    continue
+                key = f"{obj}->{dest}" + (f"/{dest_part}" if dest_part else "")
+                tally.add(key, results[1]["success"], results[1]["reason"])
+            else:
+                obj, part = entry
+                steps = [{"action": name, "object": obj, "part": part, "target": None}]
+                results = self._execute((obj,), steps, seed)
+                tally.add(f"{obj}/{part}", results[0]["success"], results[0]["reason"])
+            self.progress(f"{name} {i + 1}/{trials}")
+        return tally.as_dict()
+
+    # --- tasks -----------------------------------------------------------------------------
+    def tasks(self, trials: int) -> tuple[dict, dict]:
+        """({task key: tally}, {task key: why it was not run}) for the SPEC §4 rows."""
+        done, skipped = {}, {}
+        for objects, task, steps in CFG.TASKS:
+            key = f"{'+'.join(objects)}:{task}"
+            missing = sorted({s["action"] for s in steps} - set(E.IMPLEMENTED))
+            if missing:
+                skipped[key] = f"needs {', '.join(missing)} (not implemented)"
+                continue
+            if _places_before_grasping(steps):
+                skipped[key] = ("the sequence places onto a part without grasping anything "
+                                "first; it needs an object already in the hand")
+                continue
+            tally = _Tally()
+            for i in range(trials):
+                seed = self.seed + i
+                results = self._execute(objects, steps, seed,
+                                        hand_over=task in CFG.HAND_OVER_TASKS)
+                ok = all(r["success"] for r in results)
+                why = next((r["reason"] for r in results if not r["success"]), "")
+                tally.add(key, ok, why)
+                self.progress(f"{key} {i + 1}/{trials}")
+            d = tally.as_dict()
+            d.pop("by_target")
+            done[key] = d
+        return done, skipped
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.sim_time / self.wall_time if self.wall_time > 0 else float("nan")
+
+
+def _places_before_grasping(steps) -> bool:
+    for step in steps:
+        if step["action"] == "grasp":
+            return False
+        if step["action"] == "placeOn":
+            return True
+    return False
+
+
+def run(trials: int = 20, seed: int = 0, primitives=("grasp", "placeOn", "push", "press"),
+        tasks: bool = True, progress=None) -> dict:
+    """The ``robot-eval`` report (SPEC §8 shape plus details)."""
+    ev = Evaluation(seed=seed, progress=progress)
+    start = time.perf_counter()
+    report = {"primitives": {name: ev.primitive(name, trials) for name in primitives}}
+    if tasks:
+        report["tasks"], report["skipped_tasks"] = ev.tasks(trials)
+    else:
+        report["tasks"], report["skipped_tasks"] = {}, {}
+    report["realtime_factor"] = ev.realtime_factor
+    report["sim_seconds"] = ev.sim_time
+    report["wall_seconds"] = time.perf_counter() - start
+    report["trials"] = trials
+    report["seed"] = seed
+    return report

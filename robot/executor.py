@@ -1,0 +1,151 @@
+"""Run a fused candidate's action sequence on the simulated Jaco, step by step.
+
+Input: the steps of a candidate in the SPEC §8 JSON form
+``[{"action", "object", "part", "target": {"object", "part"} | null}]`` (or
+:class:`intent.engine.Step`-like objects with the same attributes, ``target`` a tuple).
+Output: one ``{"action", "success", "reason"}`` per step, in order. A step after a failed one
+is not run and says so; an action without a primitive yet (pourWith, cutWith, poundWith,
+brushWith, scoopWith, insertInTo) is reported as not implemented — never faked.
+
+What ``placeOn`` puts where (SPEC §4):
+
+* with a target — the held object goes onto the target part; the target object
+  ``default`` (SPEC §4's "the robot's own free place on its table") is a free spot on
+  the work table;
+* without a target — if the step's own object is in the hand it goes to the default place;
+  otherwise the step's part is the destination for whatever the hand holds.
+
+``hand_over=True`` ends a fully successful sequence with the hand-over pose in front of the
+user (SPEC §10: "pass ends at a hand-over pose"), reported as one more entry with the
+action ``handOver``. Which tasks end that way is the caller's decision (an experiment or
+demo configuration), not this module's.
+"""
+from __future__ import annotations
+
+import time
+
+from intent.errors import RobotError
+from robot import control as C
+from robot import primitives as P
+from robot import world as W
+
+DEFAULT_PLACE = "default"
+
+# The primitives that exist; every other action of the rule base is reported as missing.
+IMPLEMENTED = ("grasp", "placeOn", "push", "press")
+
+
+def parse_steps(steps) -> list[tuple[str, str, str | None, tuple[str, str | None] | None]]:
+    """``[(action, object, part, target)]`` from SPEC §8 step dicts or Step-like objects;
+    a malformed step is a :class:`RobotError` naming its index and field."""
+    if isinstance(steps, dict) or isinstance(steps, str):
+        raise RobotError("steps: expected a list of steps, got a single "
+                         f"{type(steps).__name__}")
+    parsed = []
+    for i, raw in enumerate(steps, start=1):
+        get = raw.get if isinstance(raw, dict) else (lambda k, _r=raw: getattr(_r, k, None))
+        action, obj, part, target = get("action"), get("object"), get("part"), get("target")
+        for field, value in (("action", action), ("object", obj)):
+            if not isinstance(value, str) or not value:
+                raise RobotError(f"step {i}: field '{field}' must be a non-empty string, "
+                                 f"got {value!r}")
+        if part is not None and not isinstance(part, str):
+            raise RobotError(f"step {i}: field 'part' must be a string or null, got {part!r}")
+        if target is not None:
+            if isinstance(target, dict):
+                if "object" not in target:
+                    raise RobotError(f"step {i}: field 'target' needs an 'object'")
+                target = (target.get("object"), target.get("part"))
+            elif isinstance(target, (tuple, list)) and len(target) == 2:
+                target = (target[0], target[1])
+            else:
+                raise RobotError(f"step {i}: field 'target' must be {{'object', 'part'}} or "
+                                 f"null, got {target!r}")
+        parsed.append((action, obj, part, target))
+    return parsed
+
+
+class Executor:
+    """Carries out action sequences in one world with one arm."""
+
+    def __init__(self, world: W.World, seed: int = 0):
+        self.world = world
+        self.arm = C.Arm(world, seed=seed)
+        self.primitives = P.Primitives(self.arm)
+        self.wall_time = 0.0          # s spent executing (planning included)
+
+    @property
+    def realtime_factor(self) -> float:
+        """Simulated seconds per wall-clock second of execution, planning included."""
+        return self.arm.sim_time / self.wall_time if self.wall_time > 0 else float("nan")
+
+    def run(self, steps, hand_over: bool = False) -> list[dict]:
+        parsed = parse_steps(steps)
+        self._check_objects(parsed)
+        results: list[dict] = []
+        failed_at = None
+        start = time.perf_counter()
+        try:
+            for i, (action, obj, part, target) in enumerate(parsed, start=1):
+                if failed_at is not None:
+                    results.append({"action": action, "success": False,
+                                    "reason": f"not run: step {failed_at} failed"})
+                    continue
+                result = self._run_step(action, obj, part, target)
+                results.append(result.as_dict())
+                if not result.success:
+                    failed_at = i
+            if hand_over and failed_at is None:
+                results.append(self.primitives.hand_over().as_dict())
+        finally:
+            self.wall_time += time.perf_counter() - start
+        return results
+
+    def _check_objects(self, parsed) -> None:
+        for i, (_, obj, part, target) in enumerate(parsed, start=1):
+            if obj not in self.world.parts:
+                raise RobotError(f"step {i}: object '{obj}' is not in the world "
+                                 f"(have {', '.join(self.world.objects)})")
+            if part is not None and part not in self.world.parts[obj]:
+                raise RobotError(f"step {i}: object '{obj}' has no part '{part}'")
+            if target is not None and target[0] != DEFAULT_PLACE:
+                if target[0] not in self.world.parts:
+                    raise RobotError(f"step {i}: target object '{target[0]}' is not in the "
+                                     f"world (have {', '.join(self.world.objects)})")
+                if target[1] is not None and target[1] not in self.world.parts[target[0]]:
+                    raise RobotError(f"step {i}: target '{target[0]}' has no part "
+                                     f"'{target[1]}'")
+
+    def _run_step(self, action, obj, part, target) -> P.Result:
+        prims = self.primitives
+        label = f"{action} {part or ''}({obj})"
+        if action not in IMPLEMENTED:
+            return P.Result(action, False, f"{label}: no {action} primitive yet "
+                                           f"(not implemented)")
+        if part is None and action != "placeOn":
+            return P.Result(action, False, f"{label}: the step names no part")
+        if action == "grasp":
+            return prims.grasp(obj, part)
+        if action == "push":
+            return prims.push(obj, part)
+        if action == "press":
+            return prims.press(obj, part)
+        # placeOn
+        if target is not None:
+            if target[0] == DEFAULT_PLACE:
+                return prims.place_on(None)
+            dest_part = target[1] or self._supporting_part(target[0])
+            return prims.place_on((target[0], dest_part))
+        if prims.held is not None and prims.held[0] == obj:
+            return prims.place_on(None)
+        if part is None:
+            return P.Result(action, False, f"{label}: no part to place onto")
+        return prims.place_on((obj, part))
+
+    def _supporting_part(self, obj: str) -> str:
+        """A target named without a part: its only part, if it has exactly one."""
+        parts = self.world.parts[obj]
+        if len(parts) != 1:
+            raise RobotError(f"placeOn target '{obj}' names no part and has "
+                             f"{len(parts)} ({', '.join(parts)})")
+        return parts[0]
