@@ -138,3 +138,22 @@ def test_an_annotated_disjunction_stays_normalised(tmp_path, logic_dir):
     assert high[(("knife",), "pass")] == pytest.approx(0.9)
     assert high[(("knife",), "grasp")] == pytest.approx(0.1)
     assert tasks(None)[(("knife",), "pass")] == pytest.approx(0.6)   # back to the prior
+
+
+def test_two_rules_for_one_task_combine_and_a_habit_replaces_both(tmp_path, logic_dir):
+    """Noisy-or of two OT rules for (knife, use); the habit sets the task to exactly p,
+    and the exported program (both rules guarded) agrees."""
+    copy = tmp_path / "logic"
+    shutil.copytree(logic_dir, copy)
+    with open(copy / "ot.pl", "a") as f:
+        f.write("% ours (test): a second, weaker reason to use a graspable object.\n"
+                "0.5::task(X, use, O) :- robot(X), isa(O, graspable), isa(O, tool).\n")
+    engine = Engine(RuleBase.load(copy))
+    scene = {"objects": [{"name": "knife"}]}
+    compiled = engine.compile(scene)
+    assert len(compiled.habit_nodes(("knife",), "use")) == 2
+    assert compiled.evaluate().tasks[(("knife",), "use")] == pytest.approx(1 - 0.1 * 0.5)
+    habits = {(("knife",), "use"): 0.3}
+    assert compiled.evaluate(habits).tasks[(("knife",), "use")] == pytest.approx(0.3)
+    fresh = fresh_marginals(engine.export(scene, habits))
+    assert fresh["task(jaco,use,knife)"] == pytest.approx(0.3)
