@@ -248,6 +248,40 @@ def commentary(results: dict) -> list[str]:
                    f"{'the same' if same else 'different'}. E3 vs E2: ours "
                    f"{_pct(e3, e2)}, paper {_pct(p['E3'], p['E2'])}; E3 vs E1: ours "
                    f"{_pct(e3, e1)}, paper {_pct(p['E3'], p['E1'])}.")
+    ts = results.get("timesteps", {})
+    first = str(ts["steps"][0]) if ts.get("steps") else None
+    for kind, label in (("single", "single objects"), ("multi", "multi-object groups")):
+        e2, e3 = _mean(ab, kind, "E2"), _mean(ab, kind, "E3")
+        if None in (e2, e3) or e3 <= e2:
+            continue
+        early = ts.get(kind, {})
+        c2 = early.get("E2", {}).get(first, {}).get("mean") if first else None
+        c3 = early.get("E3", {}).get(first, {}).get("mean") if first else None
+        cold = (f" After {first} training steps, while the habits are still uncertain, "
+                f"E3 vs E2 is {_pct(c3, c2)} ({c3:.3f} vs {c2:.3f}): there the "
+                "affordances order the tasks the user has not shown yet."
+                if c2 is not None and c3 is not None else "")
+        out.append(f"- Why E3 trails E2 after full training ({label}, {_pct(e3, e2)}): "
+                   "with the paper's rules (Pl = 1) E3 ranks by Bel = 0.8 · p(task) · "
+                   "Π p(action) · Π confidences, the learned habit times a fixed "
+                   "affordance factor per task; once the habits are learned that factor "
+                   "can only pull the order away from the user's own frequencies "
+                   "(`docs/experiments.md` has the cases)." + cold)
+    oracle = _mean(ab, "single", "oracle")
+    e2 = _mean(ab, "single", "E2")
+    if oracle is not None and e2 is not None:
+        out.append(f"- Our E2 is {_pct(e2, oracle)} from the oracle bound for single "
+                   "objects, which caps what any fusion can gain after full training; the "
+                   "paper's −14 % for E3 implies an E2 further from the bound, or habits "
+                   "that agreed with its affordance factors.")
+    variants = {k: v for k, v in ab.get("single", {}).items() if "[" in k and "training" in v}
+    base = ab.get("single", {}).get("E2", {}).get("training", {}).get("mean")
+    if variants and base is not None:
+        best = min(variants, key=lambda k: variants[k]["training"]["mean"])
+        out.append(f"- Learners (single objects, interactions lived during training, "
+                   f"habit switches included): Eq. 2 {base:.3f}, best variant {best} "
+                   f"{variants[best]['training']['mean']:.3f}; see the replications for "
+                   "how consistent such differences are over seeds.")
     out.append("- Absolute numbers are not comparable: the paper's subjects are real "
                "people whose records are not public, ours are simulated with the "
                "distributions in `docs/experiments.md`, and E1's count depends on how many "
