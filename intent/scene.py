@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping
@@ -41,7 +42,7 @@ class SceneObject:
 
 
 def _confidence(value, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise SceneError(f"{where}: confidence must be a number in [0, 1], got {value!r}")
     value = float(value)
     if math.isnan(value) or not 0.0 <= value <= 1.0:

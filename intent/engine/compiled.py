@@ -9,6 +9,7 @@ weights that changed are reset on the managers; nothing is re-grounded or recomp
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 from intent.errors import ProfileError, RuleBaseError
@@ -46,7 +47,7 @@ def _habit_key(key) -> tuple:
 
 
 def _habit_value(key, p) -> float:
-    if isinstance(p, bool) or not isinstance(p, (int, float)) or math.isnan(p) \
+    if isinstance(p, bool) or not isinstance(p, numbers.Real) or math.isnan(p) \
             or not 0.0 <= float(p) <= 1.0:
         raise ProfileError(f"habit {'+'.join(key[0])}/{key[1]}: probability {p!r} is "
                            "outside [0, 1]")
@@ -67,7 +68,7 @@ def normalise_habits(habits) -> dict:
 class CompiledScene:
     """A scene's ground program compiled to an SDD, with one WMC manager per query."""
 
-    def __init__(self, scene: Scene, sdd, robot_queries):
+    def __init__(self, scene: Scene, sdd, queries):
         from problog.evaluator import SemiringProbability
         from pysdd.sdd import WmcManager
 
@@ -124,7 +125,7 @@ class CompiledScene:
         self._current = dict(self._base)
         for wmc in self._all_managers():
             self._set(wmc, self._base)
-        self.robot_queries = robot_queries
+        self.queries = queries      # the problog query terms it was grounded for
 
     # -- bookkeeping ----------------------------------------------------------------------
 
