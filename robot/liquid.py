@@ -15,7 +15,7 @@ supporting surface), by casting a ray down its axis:
   *liner* — a tube of 8 wall boxes and a floor disk, as narrow as the narrowest geom on the
   axis (the bottle's neck) less a 3 mm wall — keeps them in, open at the top: the mouth.
   The liner is a joint-less child body of the container (it moves with it) whose geoms
-  collide with the spheres only (``contype``/``conaffinity`` bit 2).
+  collide with the spheres only (``contype``/``conaffinity`` bit 8: the Jaco's geoms use bits 1 and 2).
 
 Spheres never collide with the Jaco's hand (exclude pairs): in a top-down neck grasp the
 palm covers a bottle's mouth, and a stream of liquid runs past the fingers where a jam of
@@ -41,7 +41,7 @@ RADIUS = 0.005          # m: a sphere ("drop")
 DENSITY = 1000.0        # kg/m³: water
 SPACING = 0.0005        # m extra between lattice neighbours
 LINER_WALL = 0.003      # m: a solid container's wall thickness, inside its outer geoms
-LINER_BITS = 2          # contype/conaffinity of the liner; spheres carry 1 | 2
+LINER_BITS = 8          # contype/conaffinity bit of the liner (the Jaco uses 1 and 2); drops carry 1 | 8
 CONTAINING = "containingPart"
 PREFIX = "liquid"       # geoms "liquid/<container>_drop<k>", unlabelled for world.geom_label
 
