@@ -136,3 +136,19 @@ def test_all_on_a_file_of_pairs_only_skips_what_it_cannot_do(tmp_path):
     assert result["replications"]["seeds"] == []
     report = (tmp_path / "o" / "report.md").read_text()
     assert "Skipped: no records of group knife" in report and "n/a" in report
+
+
+def test_generated_subjects_read_back_from_csv_give_the_same_numbers(full_run, tmp_path):
+    result, out_dir = full_run
+    files = [out_dir / "subjects" / f"subject{k}.csv" for k in (1, 2, 3)]
+    args = [a for f in files for a in ("--records", f)]
+    out = intent("experiment", "ablation", *args, "--json", "--out", tmp_path, "--no-progress")
+    assert out.returncode == 0, out.stderr
+    again = json.loads(out.stdout)
+    for kind in ("single", "multi"):
+        for method, entry in again[kind].items():
+            if method != "oracle":           # without the generator: test frequencies
+                assert entry["mean"] == result["ablation"][kind][method]["mean"], method
+        assert again[kind]["oracle"]["source"] == "test records"
+        # the in-sample oracle knows the test records themselves: never worse
+        assert again[kind]["oracle"]["mean"] <= result["ablation"][kind]["oracle"]["mean"]
