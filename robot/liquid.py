@@ -39,6 +39,10 @@ from robot import world as W
 
 RADIUS = 0.005          # m: a sphere ("drop")
 DENSITY = 1000.0        # kg/m³: water
+# A drop moving through the liquid and out of the mouth is strongly damped (viscosity), not a
+# ball in free flight: a linear damping c on its free joint gives it a terminal speed
+# v_t = m·g / c, so a column does not shoot out of a tilted neck like a gun barrel.
+TERMINAL_SPEED = 0.3    # m/s
 SPACING = 0.0005        # m extra between lattice neighbours
 LINER_WALL = 0.003      # m: a solid container's wall thickness, inside its outer geoms
 LINER_BITS = 8          # contype/conaffinity bit of the liner (the Jaco uses 1 and 2); drops carry 1 | 8
@@ -190,7 +194,10 @@ def add_liquid(spec: mujoco.MjSpec, container: str, n: int, asset: W.ObjectAsset
     for k, c in enumerate(centres):
         drop = spec.worldbody.add_body(name=f"{PREFIX}_{container}_{k}",
                                        pos=(pos + rot @ c).tolist())
-        drop.add_freejoint(name=f"{PREFIX}/{container}_free{k}")
+        mass = DENSITY * 4.0 / 3.0 * math.pi * radius ** 3
+        joint = drop.add_freejoint(name=f"{PREFIX}/{container}_free{k}")
+        joint.damping = [mass * 9.81 / TERMINAL_SPEED, 0.0, 0.0]
+
         drop.add_geom(name=f"{PREFIX}/{container}_drop{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
                       size=[radius, 0, 0], density=DENSITY, condim=1,
                       contype=1 | LINER_BITS, conaffinity=1 | LINER_BITS,

@@ -44,10 +44,10 @@ from robot.primitives import Primitives, Result
 POUR_ANGLE = math.radians(95)     # past horizontal: a narrow-necked bottle empties
 # The tilts the pour goes to, deepest first (the Jaco's wrist does not reach every one at
 # every place on the table).
-POUR_TILTS = tuple(math.radians(a) for a in (135, 120, 110))
+POUR_TILTS = tuple(math.radians(a) for a in (120, 110, 102))
 POUR_FRACTION = 0.6
-POUR_HEIGHT = 0.06                # m from the mouth down to the target's rim
-POUR_HOLD = 2.5                   # s at full tilt: the drops run out
+POUR_HEIGHT = 0.09                # m from the mouth down to the target's rim
+POUR_HOLD = 4.0                   # s at most at full tilt, until the drops have run out
 CUT_STROKE = 0.05                 # m
 CUT_LENGTH = 0.08                 # m commanded stroke
 CUT_TILT = math.radians(8)        # blade end down: the edge, not the handle, meets the surface
@@ -150,6 +150,16 @@ class ToolUse:
             qs.append(nxt)
             q = nxt
         return qs
+
+    def _sweep(self, qs, scale: float = 1.0):
+        """Follow joint way-points ``qs`` in one motion (no stop at each), each leg timed by
+        the joint speed limits (:meth:`robot.control.Arm._follow` does the timing)."""
+        qs = [self.arm.q] + [np.asarray(q, float) for q in qs]
+        times = [0.0]
+        speed = np.asarray(C.JOINT_SPEED) * scale
+        for a, b in zip(qs[:-1], qs[1:]):
+            times.append(times[-1] + max(float(np.max(np.abs(b - a) / speed)), 1e-3))
+        return self.arm._follow(qs, times, None)
 
     def _surface_spot(self, obj: str, target) -> np.ndarray | None:
         """A free point on the target's top (the table's free place when ``target`` is None)."""
@@ -262,13 +272,16 @@ class ToolUse:
         self.arm.step_hooks.append(watch)
         try:
             motion = self.arm.move_joints(plan[0])
-            for q in plan[1:]:
-                if not motion.ok:
-                    break
-                motion = self.arm.move_joints(q, speed_scale=0.5)
-            self.arm.wait(POUR_HOLD)
-            for q in reversed(plan[:-1]):
-                self.arm.move_joints(q, speed_scale=0.7)
+            if motion.ok:
+                # One continuous tilt: a friction grip creeps under a held load, so the
+                # turn does not stop at every way-point.
+                motion = self._sweep(plan)
+            waited = 0.0
+            while waited < POUR_HOLD and liquid is not None and liquid.inside(self.world, obj):
+                self.arm.wait(0.1)
+                waited += 0.1
+            self.arm.wait(0.5 if liquid is not None else POUR_HOLD)
+            self._sweep(plan[::-1][:len(plan) // 2 + 1])
         finally:
             self.arm.step_hooks.remove(watch)
         self.arm.wait(0.5)
