@@ -28,7 +28,11 @@ def _save(fig, path: Path) -> Path:
 
 
 def habits_figures(data: dict, out: Path) -> list[Path]:
-    """Figs. 7 (single objects) and 8 (groups): p per task over the stream's time-steps."""
+    """Figs. 7 (single objects) and 8 (groups): p per task over the time-steps.
+
+    As in the paper: one row per group, one column per subject of the stream (left the
+    initial learning, then each habit switch); dashed lines are the subject's true p.
+    """
     plt = _pyplot()
     written = []
     for single, name, title in ((True, "fig7_habits_single.png", "single objects"),
@@ -36,38 +40,38 @@ def habits_figures(data: dict, out: Path) -> list[Path]:
         groups = {g: d for g, d in data["groups"].items() if d["single"] == single}
         if not groups:
             continue
-        fig, axes = plt.subplots(len(groups), 1, figsize=(9, 2.6 * len(groups)),
-                                 squeeze=False)
-        for ax, (gname, d) in zip(axes[:, 0], groups.items()):
-            for task in d["tasks"]:
-                ys = [float("nan") if v is None else v for v in d["p"][task]]
-                ax.plot(range(len(ys)), ys, label=task, lw=1.3)
-            for b in d["boundaries"]:
-                ax.axvline(b, color="k", ls=":", lw=1)
-            _truth_segments(ax, d["boundaries"], len(d["p"][d["tasks"][0]]),
-                            [t["p"] for t in d["truth"]], d["tasks"])
-            ax.set_title(f"{gname}: learned p(task) — "
-                         + " → ".join(t["subject"] for t in d["truth"]), fontsize=9)
-            ax.set_ylim(0, 1)
-            ax.set_xlabel("training time-step of this group")
-            ax.set_ylabel("p")
-            ax.legend(fontsize=7, ncol=4, loc="upper right")
-        fig.suptitle(f"Habit learning and switching, {title} "
-                     f"(Eq. 2, α = {data['alpha']}, {data['order']})", fontsize=10)
+        columns = max(len(d["truth"]) for d in groups.values())
+        fig, axes = plt.subplots(len(groups), columns, figsize=(4.2 * columns + 1,
+                                                                2.5 * len(groups)),
+                                 squeeze=False, sharey=True)
+        for row, (gname, d) in enumerate(groups.items()):
+            length = len(d["p"][d["tasks"][0]])
+            starts, ends = [0, *d["boundaries"]], [*d["boundaries"], length - 1]
+            for col in range(columns):
+                ax = axes[row, col]
+                if col >= len(d["truth"]):
+                    ax.axis("off")
+                    continue
+                xs = range(starts[col], ends[col] + 1)
+                for task in d["tasks"]:
+                    ys = [float("nan") if v is None else v
+                          for v in d["p"][task][starts[col]:ends[col] + 1]]
+                    line, = ax.plot(xs, ys, label=task, lw=1.3)
+                    truth = d["truth"][col]["p"].get(task)
+                    if truth is not None:
+                        ax.hlines(truth, starts[col], ends[col], colors=line.get_color(),
+                                  linestyles="--", lw=0.8, alpha=0.7)
+                ax.set_title(f"{gname}, {d['truth'][col]['subject']}", fontsize=9)
+                ax.set_ylim(0, 1)
+                if row == len(groups) - 1:
+                    ax.set_xlabel("training time-step of this group")
+                if col == 0:
+                    ax.set_ylabel("learned p")
+            axes[row, 0].legend(fontsize=7, ncol=2, loc="upper right")
+        fig.suptitle(f"Habit learning and switching, {title} (Eq. 2, α = {data['alpha']}, "
+                     f"{data['order']}; dashed: the subject's true p)", fontsize=10)
         written.append(_save(fig, out / name))
     return written
-
-
-def _truth_segments(ax, boundaries, length, truths, tasks):
-    """Dashed lines at each subject's true p of each task, over that subject's steps."""
-    starts = [0, *boundaries]
-    ends = [*boundaries, length - 1]
-    colours = [line.get_color() for line in ax.get_lines()]
-    for start, end, truth in zip(starts, ends, truths):
-        for k, task in enumerate(tasks):
-            if task in truth:
-                ax.hlines(truth[task], start, end, colors=colours[k % len(colours)],
-                          linestyles="--", lw=0.8, alpha=0.7)
 
 
 def _bars(ax, labels, series: dict[str, list], errors: dict[str, list], title: str):
