@@ -246,6 +246,11 @@ class RuleBase:
                                 for _, a in self._facts("subclass_of", 2))
         self.object_classes = tuple((_name(a[0]), _name(a[1]))
                                     for _, a in self._facts("object_class", 2))
+        direct: dict[str, list[str]] = {}
+        for o, c in self.object_classes:
+            if c not in direct.setdefault(o, []):
+                direct[o].append(c)
+        self._direct_classes = direct
         defaults: dict[str, list[str]] = {}
         for _, args in self._facts("default_part", 2):
             obj, part = _name(args[0]), _name(args[1])
@@ -266,7 +271,7 @@ class RuleBase:
 
     def classes_of(self, obj: str) -> tuple[str, ...]:
         """The classes ``obj`` belongs to, directly and through ``subclass_of``."""
-        direct = [c for o, c in self.object_classes if o == obj]
+        direct = list(self._direct_classes.get(obj, ()))
         out = list(direct)
         frontier = list(direct)
         while frontier:
@@ -326,6 +331,10 @@ VOCABULARY = {
     ("on", 2): {1: "part"},
     ("e1", 3): {0: "action", 2: "part"},
 }
+#: Up to this many objects lint checks every object and ordered pair; above, one object per
+#: (classes, default parts) signature.
+COVERAGE_ALL_OBJECTS = 40
+
 _CONTROL = {(",", 2), (";", 2), ("->", 2), ("\\+", 1), ("not", 1), ("call", 1)}
 
 
@@ -559,16 +568,27 @@ class _Linter:
 
         Derivability is computed with every object of the rule base attended at once with
         its default parts: task rules look at their own objects only, so each single
-        object and each ordered pair of distinct objects is covered in one query.
+        object and each ordered pair of distinct objects is covered in one query. Above
+        :data:`COVERAGE_ALL_OBJECTS` objects (pairs grow quadratically) one object per
+        (classes, default parts) signature stands for the others: exact for rules written
+        on classes and parts, as the schema asks.
         """
         from problog.engine import DefaultEngine
         from problog.logic import Clause, Term
 
         rb = self.rb
+        attended = list(rb.objects)
+        if len(attended) > COVERAGE_ALL_OBJECTS:
+            seen, attended = set(), []
+            for obj in rb.objects:
+                signature = (frozenset(rb.classes_of(obj)), frozenset(rb.default_parts(obj)))
+                if signature not in seen:
+                    seen.add(signature)
+                    attended.append(obj)
         engine = DefaultEngine()
         try:
             db = engine.prepare(rb.problog_program()).extend()
-            for obj in rb.objects:
+            for obj in attended:
                 db.add_fact(Term("object", Term(obj)))
                 for part in rb.default_parts(obj):
                     db.add_fact(Term("has_part", Term(obj), Term(part)))

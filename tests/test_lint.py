@@ -114,3 +114,14 @@ def test_a_bad_rule_interval_and_a_missing_default_part(logic_copy, capsys):
 def test_a_missing_directory_is_a_one_line_error(tmp_path, capsys):
     assert main(["lint", "--logic", str(tmp_path / "nowhere")]) == 2
     assert "rule base directory not found" in capsys.readouterr().err
+
+
+def test_coverage_of_a_large_rule_base_checks_one_object_per_signature(tmp_path):
+    from intent import bench
+    from intent.rulebase import COVERAGE_ALL_OBJECTS, RuleBase
+    ctx = bench.BenchContext(scratch=tmp_path)
+    big = bench._extended_rulebase(ctx, COVERAGE_ALL_OBJECTS + 20)
+    assert big.lint() == []
+    edit(big.directory / "fusion.pl", "fusion(r24, press", "unused_rule(r24, press")
+    problems = [str(p) for p in RuleBase.load(big.directory).lint()]
+    assert any("task(press, remote) is derivable but no fusion rule" in p for p in problems)
