@@ -157,3 +157,17 @@ def test_two_rules_for_one_task_combine_and_a_habit_replaces_both(tmp_path, logi
     assert compiled.evaluate(habits).tasks[(("knife",), "use")] == pytest.approx(0.3)
     fresh = fresh_marginals(engine.export(scene, habits))
     assert fresh["task(jaco,use,knife)"] == pytest.approx(0.3)
+
+
+def test_new_confidences_reuse_the_compiled_scene_and_the_cache_is_bounded():
+    engine = Engine(RuleBase.load(), max_cached=2)
+    a = engine.compile({"objects": [{"name": "knife", "confidence": 0.9,
+                                     "parts": {"holdingPart": 0.8, "cuttingPart": 0.7}}]})
+    b = engine.compile({"objects": [{"name": "knife", "confidence": 0.2,
+                                     "parts": {"cuttingPart": 0.1, "holdingPart": 0.3}}]})
+    assert a is b                     # confidences are not structure
+    engine.compile({"objects": [{"name": "mug"}]})
+    assert engine.compile({"objects": [{"name": "knife"}]}) is a    # still cached
+    engine.compile({"objects": [{"name": "cup"}]})   # evicts the mug (least recent)
+    engine.compile({"objects": [{"name": "bowl"}]})  # evicts the knife
+    assert engine.compile({"objects": [{"name": "knife"}]}) is not a

@@ -34,6 +34,8 @@ Detection confidences are not ProbLog weights (decision 2); they are the D-S lay
 """
 from __future__ import annotations
 
+from collections import OrderedDict
+
 from intent.engine.compiled import CompiledScene, Marginals, normalise_habits
 from intent.engine.fusion import FusionInstance, Step, from_answer
 from intent.errors import RuleBaseError
@@ -47,7 +49,11 @@ PART_FACT = "has_part"
 class Engine:
     """The rule base prepared once; scenes compiled on demand and cached by structure."""
 
-    def __init__(self, rulebase):
+    #: Scene structures kept compiled (least recently used dropped first): a long session
+    #: with noisy part detections must not grow without bound.
+    MAX_CACHED = 256
+
+    def __init__(self, rulebase, max_cached: int | None = None):
         from problog.engine import DefaultEngine
 
         self.rulebase = rulebase
@@ -58,8 +64,9 @@ class Engine:
         except Exception as exc:   # problog raises its own error types
             raise RuleBaseError(f"{rulebase.directory}: problog cannot load the rule base: "
                                 f"{exc}") from None
-        self._compiled: dict[tuple, CompiledScene] = {}
-        self._fusion: dict[tuple, list] = {}
+        self.max_cached = self.MAX_CACHED if max_cached is None else int(max_cached)
+        self._compiled: OrderedDict[tuple, CompiledScene] = OrderedDict()
+        self._fusion: OrderedDict[tuple, list] = OrderedDict()
 
     # -- the scene's program ----------------------------------------------------------------
 
@@ -102,9 +109,12 @@ class Engine:
         """The scene's compiled program, cached by structure (names and part names)."""
         scene = self.scene(scene)
         compiled = self._compiled.get(scene.structure)
+        if compiled is not None:
+            self._compiled.move_to_end(scene.structure)
         if compiled is None:
             compiled = self._compile(scene)
             self._compiled[scene.structure] = compiled
+            _trim(self._compiled, self.max_cached)
         return compiled
 
     def _compile(self, scene: Scene) -> CompiledScene:
@@ -133,6 +143,8 @@ class Engine:
         key = scene.structure
         cached = self._fusion.get(key)
         if cached is not None:
+            self._fusion.move_to_end(key)
+        if cached is not None:
             return list(cached)
         from problog.logic import Term, list2term
         compiled = self.compile(scene)
@@ -152,6 +164,7 @@ class Engine:
                 seen.add((inst.rule, inst.objects))
                 out.append(inst)
         self._fusion[key] = out
+        _trim(self._fusion, self.max_cached)
         return list(out)
 
     # -- export -----------------------------------------------------------------------------
@@ -165,6 +178,11 @@ class Engine:
         habits = {k: p for k, p in normalise_habits(habits).items()
                   if compiled.habit_nodes(*k)}
         return program_text(self, scene, habits)
+
+
+def _trim(cache: OrderedDict, size: int) -> None:
+    while len(cache) > max(1, size):
+        cache.popitem(last=False)
 
 
 __all__ = ["Engine", "CompiledScene", "Marginals", "FusionInstance", "Step",
