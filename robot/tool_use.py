@@ -307,3 +307,230 @@ class ToolUse:
             ok = False
             what += f"; {motion.reason}"
         return Result("pourWith", ok, f"{label}: {what}", details)
+
+    # --- tools on a surface: the shared approach -------------------------------------------
+    def _tool_frame(self, obj: str, part: str) -> tuple[np.ndarray, np.ndarray]:
+        """(u, point): the horizontal direction from the held object's grip to the tool
+        part, and the tool part's lowest middle point (where it meets a surface)."""
+        geoms = self.world.part_geoms(obj, part)
+        pts = self._points(geoms)
+        tcp = self.arm.tcp_pose()[0]
+        centre = pts.mean(axis=0)
+        u = centre - tcp
+        u[2] = 0.0
+        if np.linalg.norm(u) < 1e-3:       # tool part right under the grip
+            u = self.arm.tcp_pose()[1][:, 0].copy()
+            u[2] = 0.0
+        u /= np.linalg.norm(u)
+        low = pts[pts[:, 2] < pts[:, 2].min() + 0.003]
+        point = low.mean(axis=0)
+        point[2] = pts[:, 2].min()
+        return u, point
+
+    def _to_surface(self, action: str, label: str, obj: str, part: str, target,
+                    tilt: float, raise_by: float = 0.06):
+        """Bring the held tool part, tilted ``tilt`` (its end down), above a free spot of the
+        target and lower it until it touches. Returns (None, frame) or (Result, None);
+        frame = (u, rot, spot, contact tcp height)."""
+        u, point = self._tool_frame(obj, part)
+        spot = self._surface_spot(obj, target)
+        if spot is None:
+            return Result(action, False, f"{label}: no free spot on {self._target_name(target)}"), None
+        turn = _rot(np.cross([0.0, 0.0, 1.0], u), tilt)
+        tip_now = point
+        above_pos, rot = self._tcp_for(tip_now, spot + [0, 0, raise_by], turn)
+        below_pos, _ = self._tcp_for(tip_now, spot - [0, 0, 0.02], turn)
+        plan = self.prim._plan([("above the spot", above_pos + [0, 0, 0.04], rot),
+                                ("above the spot", above_pos, rot),
+                                ("the surface", below_pos, rot)], label, free=())
+        if plan is not None:
+            return Result(action, False, plan), None
+        motion = self.arm.move_to(above_pos + [0, 0, 0.04], rot, what="above the spot")
+        if motion.ok:
+            motion = self.arm.move_line(above_pos, rot, speed=0.08, what="above the spot")
+        if not motion.ok:
+            return Result(action, False, f"{label}: {motion.reason}"), None
+        tool = self.world.part_geoms(obj, part)
+        surface = self._target_geoms(target)
+        held = frozenset(self._object_geoms(obj))
+        others = frozenset(range(self.model.ngeom)) - held - self.arm.robot_geoms
+        motion = self.arm.move_line(below_pos, rot, speed=0.04, what="down to the surface",
+                                    guard=lambda: self._touching(held, others)
+                                    or self.arm.hand_touches(others))
+        if not motion.stopped_by_guard:
+            self._lift_away()
+            return Result(action, False, f"{label}: never reached {self._target_name(target)}"), None
+        if not self._touching(tool, surface):
+            touched = self.prim._label_names(self.prim._contacts_of(held) - held
+                                             | (self.prim._hand_contacts() - held))
+            self._lift_away()
+            return Result(action, False, f"{label}: touched {touched} first, not "
+                                         f"{self._target_name(target)} with {part}"), None
+        return None, (u, rot, spot, self.arm.tcp_pose()[0])
+
+    def _stroke_tracker(self, tool, surface, body):
+        """Step hook recording the tool body's travel while the tool touches the surface:
+        a list of strokes (start, end) of continuous contact (gaps < 40 ms bridged)."""
+        state = {"strokes": [], "start": None, "last": None, "gap": 0}
+        dt = self.model.opt.timestep
+
+        def hook():
+            pos = self.data.xpos[body].copy()
+            if self._touching(tool, surface):
+                if state["start"] is None:
+                    state["start"] = pos
+                state["last"] = pos
+                state["gap"] = 0
+            elif state["start"] is not None:
+                state["gap"] += 1
+                if state["gap"] * dt > 0.04:
+                    state["strokes"].append((state["start"], state["last"]))
+                    state["start"] = None
+
+        def close():
+            if state["start"] is not None:
+                state["strokes"].append((state["start"], state["last"]))
+                state["start"] = None
+            return state["strokes"]
+        return hook, close
+
+    def _strokes(self, obj: str, part: str, target, legs, rot, label, speed=0.05):
+        """Move the TCP through the horizontal ``legs`` (offsets, pressing ``CUT_PRESS``
+        down) and return the strokes made in contact, each as its length along its leg."""
+        tool = self.world.part_geoms(obj, part)
+        surface = self._target_geoms(target)
+        body = self.world.object_body(obj)
+        hook, close = self._stroke_tracker(tool, surface, body)
+        start = self.arm.tcp_pose()[0] - [0, 0, CUT_PRESS]
+        lengths, reason = [], ""
+        self.arm.step_hooks.append(hook)
+        try:
+            here = start
+            for leg in legs:
+                before = len(close())
+                goal = here + np.asarray(leg, float)
+                motion = self.arm.move_line(goal, rot, speed=speed, what="stroke")
+                if not motion.ok:
+                    reason = motion.reason
+                    break
+                made = close()[before:]
+                direction = np.asarray(leg, float) / np.linalg.norm(leg)
+                lengths.append(max([abs(float((b - a) @ direction)) for a, b in made] or [0.0]))
+                here = goal
+        finally:
+            self.arm.step_hooks.remove(hook)
+        return lengths, reason
+
+    def _finish(self, action, label, ok, text, details, obj):
+        self._lift_away()
+        if self.prim.held is not None and \
+                self.arm.fingers_touching(self.world.part_geoms(*self.prim.held)) < 2:
+            self.prim.held = None
+            return Result(action, False, f"{label}: {obj} slipped out of the hand; {text}",
+                          details)
+        return Result(action, ok, f"{label}: {text}", details)
+
+    # --- cutWith ---------------------------------------------------------------------------
+    def cut_with(self, obj: str, part: str, target) -> Result:
+        """Stroke the held blade along the target's surface (the table when no target)."""
+        label = f"cutWith {part}({obj}) → {self._target_name(target)}"
+        failed = self._not_held("cutWith", label, obj)
+        if failed:
+            return failed
+        failed, frame = self._to_surface("cutWith", label, obj, part, target, CUT_TILT)
+        if failed:
+            return failed
+        u, rot, _, _ = frame
+        # Draw the blade back towards the handle, then push it forward: two strokes.
+        lengths, reason = self._strokes(obj, part, target,
+                                        [-CUT_LENGTH * u, CUT_LENGTH * u], rot, label)
+        best = max(lengths or [0.0])
+        details = {"strokes_m": lengths}
+        ok = best >= CUT_STROKE and not reason
+        text = (f"{part} on {self._target_name(target)}, longest stroke in contact "
+                f"{best * 100:.1f} cm (need {CUT_STROKE * 100:.0f} cm)")
+        if reason:
+            text += f"; {reason}"
+        return self._finish("cutWith", label, ok, text, details, obj)
+
+    # --- brushWith -------------------------------------------------------------------------
+    def brush_with(self, obj: str, part: str, target) -> Result:
+        """Sweep the held brush's part back and forth on the target (the table by default)."""
+        label = f"brushWith {part}({obj}) → {self._target_name(target)}"
+        failed = self._not_held("brushWith", label, obj)
+        if failed:
+            return failed
+        failed, frame = self._to_surface("brushWith", label, obj, part, target, CUT_TILT)
+        if failed:
+            return failed
+        u, rot, _, _ = frame
+        # Strokes along the handle (a sideways sweep twists the brush in a friction grip
+        # about the contacts' normals, the grip's weak direction).
+        legs = [-BRUSH_SWEEP * u, BRUSH_SWEEP * u, -BRUSH_SWEEP * u]
+        lengths, reason = self._strokes(obj, part, target, legs, rot, label)
+        strokes = sum(1 for x in lengths if x >= BRUSH_LENGTH)
+        details = {"strokes_m": lengths, "strokes": strokes}
+        ok = strokes >= BRUSH_STROKES and not reason
+        text = (f"{strokes} stroke(s) of >= {BRUSH_LENGTH * 100:.0f} cm with {part} on "
+                f"{self._target_name(target)} (need {BRUSH_STROKES})")
+        if reason:
+            text += f"; {reason}"
+        return self._finish("brushWith", label, ok, text, details, obj)
+
+    # --- poundWith -------------------------------------------------------------------------
+    def pound_with(self, obj: str, part: str, target) -> Result:
+        """Strike the target (the table by default) ``BLOWS`` times with the held part."""
+        label = f"poundWith {part}({obj}) → {self._target_name(target)}"
+        failed = self._not_held("poundWith", label, obj)
+        if failed:
+            return failed
+        failed, frame = self._to_surface("poundWith", label, obj, part, target, CUT_TILT)
+        if failed:
+            return failed
+        _, rot, _, contact = frame
+        tool = self.world.part_geoms(obj, part)
+        surface = self._target_geoms(target)
+        held = frozenset(self._object_geoms(obj))
+        others = frozenset(range(self.model.ngeom)) - held - self.arm.robot_geoms
+        geoms = list(tool)
+        state = {"prev": None, "speed": None, "first": None}
+        dt = self.model.opt.timestep
+
+        def hook():
+            centre = self.data.geom_xpos[geoms].mean(axis=0)
+            if state["first"] is None and self._touching(held, others):
+                closing = 0.0 if state["prev"] is None else (state["prev"][2] - centre[2]) / dt
+                state["speed"] = closing
+                state["first"] = self._touching(tool, surface)
+            state["prev"] = centre
+        speeds, reason = [], ""
+        self.arm.step_hooks.append(hook)
+        try:
+            for _ in range(BLOWS):
+                motion = self.arm.move_line(contact + [0, 0, POUND_RAISE], rot, speed=0.1,
+                                            what="raise")
+                if not motion.ok:
+                    reason = motion.reason
+                    break
+                state.update(prev=None, speed=None, first=None)
+                self.arm.move_line(contact - [0, 0, 0.05], rot, speed=POUND_SPEED,
+                                   what="blow", guard=lambda: state["first"] is not None)
+                self.arm.wait(0.1)
+                if state["first"] is None:
+                    reason = "a blow met nothing"
+                    break
+                if not state["first"]:
+                    reason = f"a blow landed on something else than {part}"
+                    break
+                speeds.append(float(state["speed"]))
+        finally:
+            self.arm.step_hooks.remove(hook)
+        details = {"impact_speeds": speeds}
+        hits = sum(1 for s in speeds if s >= IMPACT_SPEED)
+        ok = hits >= BLOWS and not reason
+        text = (f"{hits} of {BLOWS} blows with {part} on {self._target_name(target)} at >= "
+                f"{IMPACT_SPEED:.2f} m/s (impact speeds "
+                f"{', '.join(f'{s:.2f}' for s in speeds) or 'none'} m/s)")
+        if reason:
+            text += f"; {reason}"
+        return self._finish("poundWith", label, ok, text, details, obj)
