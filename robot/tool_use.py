@@ -534,3 +534,88 @@ class ToolUse:
         if reason:
             text += f"; {reason}"
         return self._finish("poundWith", label, ok, text, details, obj)
+
+    # --- containers as targets ----------------------------------------------------------------
+    def _cavity_frame(self, target):
+        """(cavity, body position, body rotation) of a target container, or a reason."""
+        tobj, _ = target
+        try:
+            cavity = L.container_cavity(self.world, tobj)
+        except RobotError as exc:
+            return str(exc)
+        body = self.world.object_body(tobj)
+        return cavity, self.data.xpos[body].copy(), self.data.xmat[body].reshape(3, 3).copy()
+
+    def _inside_cavity(self, target, points) -> np.ndarray:
+        cavity, pos, rot = self._cavity_frame(target)
+        local = (np.atleast_2d(points) - pos) @ rot
+        r = np.hypot(local[:, 0], local[:, 1])
+        return (r < cavity.radius) & (local[:, 2] > cavity.floor - 0.002) & \
+            (local[:, 2] < cavity.rim)
+
+    # --- insertInTo ------------------------------------------------------------------------
+    def insert_in_to(self, obj: str, part: str | None, target) -> Result:
+        """Lower the held object's tip (its lowest point) into the target's cavity."""
+        label = f"insertInTo {obj} → {self._target_name(target)}"
+        failed = self._not_held("insertInTo", label, obj)
+        if failed:
+            return failed
+        if target is None:
+            return Result("insertInTo", False, f"{label}: nothing to insert into (no target "
+                                               f"container: the task needs a second object)")
+        frame = self._cavity_frame(target)
+        if isinstance(frame, str):
+            return Result("insertInTo", False, f"{label}: {frame}")
+        cavity, t_pos, t_rot = frame
+        held = frozenset(self._object_geoms(obj))
+        pts = self._points(held)
+        tip = pts[pts[:, 2] < pts[:, 2].min() + 0.002].mean(axis=0)
+        tip[2] = pts[:, 2].min()
+        # Horizontal extent of the held object about its tip: it must fit the cavity.
+        width = float(np.max(np.hypot(*(pts[:, :2] - tip[:2]).T)))
+        rim = t_pos + t_rot @ [0, 0, cavity.rim]
+        centre = t_pos + t_rot @ [0, 0, cavity.floor]
+        depth = min(0.03, cavity.rim - cavity.floor - 0.005)
+        goal = np.array([rim[0], rim[1], rim[2] - depth])
+        above = np.array([rim[0], rim[1], rim[2] + 0.04])
+        above_tcp, rot = self._tcp_for(tip, above, np.eye(3))
+        goal_tcp, _ = self._tcp_for(tip, goal, np.eye(3))
+        plan = self.prim._plan([("above the opening", above_tcp + [0, 0, 0.03], rot),
+                                ("above the opening", above_tcp, rot),
+                                ("inside", goal_tcp, rot)], label, free=())
+        if plan is not None:
+            return Result("insertInTo", False, plan)
+        motion = self.arm.move_to(above_tcp + [0, 0, 0.03], rot, what="above the opening")
+        if motion.ok:
+            motion = self.arm.move_line(above_tcp, rot, speed=0.06, what="above the opening")
+        if not motion.ok:
+            return Result("insertInTo", False, f"{label}: {motion.reason}")
+        target_geoms = frozenset(self.world.part_geoms(*target))
+        floor = frozenset(g for g in target_geoms
+                          if self._points([g])[:, 2].max() < centre[2] + 0.004)
+        # Down into the opening; stop if the object lands on anything but the cavity's floor
+        # or the hand touches something (a rim hit is reported, not forced).
+        others = frozenset(range(self.model.ngeom)) - held - self.arm.robot_geoms - floor
+        motion = self.arm.move_line(goal_tcp, rot, speed=0.03, what="into the opening",
+                                    guard=lambda: self._touching(held, others)
+                                    or self.arm.hand_touches(others))
+        self.arm.wait(0.3)
+        pts = self._points(held)
+        tip_now = pts[pts[:, 2] < pts[:, 2].min() + 0.002].mean(axis=0)
+        local = t_rot.T @ (tip_now - t_pos)
+        below_rim = cavity.rim - float(local[2])
+        inside = bool(self._inside_cavity(target, [tip_now])[0])
+        details = {"tip_below_rim": below_rim, "inside": inside,
+                   "stopped_on_contact": motion.stopped_by_guard, "held_width": width}
+        bumped = ""
+        if motion.stopped_by_guard:
+            bumped = f", stopped on touching {self.prim._label_names(self.prim._contacts_of(held) - held)}"
+        ok = inside and below_rim >= INSERT_DEPTH
+        text = (f"tip {'inside' if inside else 'outside'} the cavity of {target[0]}, "
+                f"{below_rim * 100:.1f} cm below its rim (need {INSERT_DEPTH * 100:.0f} cm)"
+                f"{bumped}")
+        if self.arm.fingers_touching(self.world.part_geoms(*self.prim.held)) < 2:
+            self.prim.held = None
+            return Result("insertInTo", False, f"{label}: {obj} slipped out of the hand; {text}",
+                          details)
+        return Result("insertInTo", ok, f"{label}: {text}", details)
