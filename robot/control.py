@@ -138,11 +138,27 @@ class Arm:
             lo = np.where(self.limited, self.lower, -math.pi)
             hi = np.where(self.limited, self.upper, math.pi)
             starts.append(self._rng.uniform(lo, hi))
-        for q0 in starts:
+        # The first attempt continues from where the arm is; if it fails, of the restarts
+        # that converge (up to three) keep the one nearest the current joints, so that the
+        # arm does not swing into a far branch of the solution set.
+        q = self._dls(pos, rot, starts[0])
+        if q is not None:
+            return q
+        here = starts[0]
+        found = []
+        for q0 in starts[1:]:
             q = self._dls(pos, rot, q0)
             if q is not None:
-                return q
-        return None
+                found.append(q)
+                if len(found) == 3:
+                    break
+        if not found:
+            return None
+        def distance(q):
+            d = q - here
+            d = np.where(self.limited, d, [wrap(a) for a in d])
+            return float(np.sum(np.abs(d)))
+        return min(found, key=distance)
 
     def _dls(self, pos, rot, q0):
         m, d = self.model, self._scratch

@@ -49,7 +49,7 @@ TABLE_CLEARANCE = 0.003    # m left between fingertips and the table top
 PALM_ABOVE_TCP = 0.022     # m from the TCP up to the open knuckles' underside (keep above rims)
 HAND_HALF_LENGTH = 0.05    # m: fingers 2 and 3 reach ±0.045 m along the hand's x axis
 KNUCKLE_GAP = 0.044       # m between the open knuckles' inner faces
-HAND_OPENING = 0.085      # m: widest part the open fingertips go around (10.8 cm less margin)
+HAND_OPENING = 0.095      # m: widest part the open fingertips go around (10.8 cm less margin)
 PUSH_LANE = 0.05           # m: half-width of the strip the closed fist sweeps
 PUSH_GAP = 0.07            # m from the fist's axis back from the part's near face at the start
 FREE_RADIUS = 0.11         # m kept free around the default place
@@ -142,9 +142,12 @@ class Primitives:
     def _plan(self, poses, what: str, free=(0,)):
         """Reachability of every pose of a primitive before moving: the first unreachable
         one as a reason, else None. Poses whose index is in ``free`` must also be free of
-        contact between the arm and the world (an IK solution through the table is none)."""
+        contact between the arm and the world (an IK solution through the table is none).
+        The joint solutions are kept in ``self.planned`` for the motion to use."""
+        self.planned = []
         for i, (name, pos, rot) in enumerate(poses):
             q = self.arm.solve_ik(pos, rot)
+            self.planned.append(q)
             if q is None:
                 return (f"{what}: {name} unreachable at "
                         f"({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f})")
@@ -194,20 +197,33 @@ class Primitives:
         z = max(table_z + FINGER_REACH_BELOW + TABLE_CLEARANCE, z)
         # A part low over another surface (a seat, a base plate) also keeps the tips clear.
         z = max(z, geo.bottom + FINGER_REACH_BELOW - 0.01)
-        centre, yaws = self._grasp_placement(obj, part, geo, axis, centre, z)
-        target = np.array([centre[0], centre[1], z])
+        if self._covered_from_above(obj, part, geo, z + PALM_ABOVE_TCP):
+            # Something of the object stands over the part (a bottle's neck over its body):
+            # come in from the side.
+            candidates = self._side_grasps(geo)
+        else:
+            centre, yaws = self._grasp_placement(obj, part, geo, axis, centre, z)
+            down = np.array([0.0, 0.0, -1.0])
+            candidates = [(np.array([centre[0], centre[1], z]), rot, down) for rot in yaws]
         plan = None
-        for rot in yaws:
-            poses = [("pre-grasp", target + [0, 0, APPROACH], rot), ("grasp pose", target, rot),
-                     ("lift", target + [0, 0, lift], rot)]
-            plan = self._plan(poses, name)
+        obj_top = float(P.points_of(self.model, self.data, self._body_geoms(obj))[:, 2].max())
+        for target, rot, approach in candidates:
+            pre = target - APPROACH * approach
+            # A free joint-space move may sweep through the object: arrive high over the
+            # pre-grasp point and go down to it in a straight line.
+            via = np.array([pre[0], pre[1], max(pre[2], obj_top + 0.08)])
+            poses = [("approach", via, rot), ("pre-grasp", pre, rot),
+                     ("grasp pose", target, rot), ("lift", target + [0, 0, lift], rot)]
+            plan = self._plan(poses, name, free=(0, 1))
             if plan is None:
                 break
         if plan is not None:
             return Result("grasp", False, plan)
 
         self.arm.open_hand(0.3)
-        motion = self.arm.move_to(target + [0, 0, APPROACH], rot, what="pre-grasp")
+        motion = self.arm.move_joints(self.planned[0])        # the solution checked above
+        if motion.ok and np.linalg.norm(via - pre) > 1e-6:
+            motion = self.arm.move_line(pre, rot, speed=0.1, what="pre-grasp")
         if not motion.ok:
             return Result("grasp", False, f"{name}: {motion.reason}")
         others = set(range(self.model.ngeom)) - set(self.arm.robot_geoms)
@@ -217,6 +233,12 @@ class Primitives:
         if not motion.ok:
             self._retreat()
             return Result("grasp", False, f"{name}: {motion.reason}")
+        supports = {self._table_geom} | ({int(g) for g in range(self.model.ngeom)
+                                          if self.model.geom_bodyid[g] == 0})
+        short = float(np.linalg.norm(self.arm.tcp_pose()[0] - target))
+        if motion.stopped_by_guard and self._hand_contacts() <= supports and short < 0.015:
+            # Fingertips brushing the table in the last centimetre: close from here.
+            motion = C.Motion(True)
         if motion.stopped_by_guard:
             touched = self._hand_contacts()
             self._retreat()
@@ -248,6 +270,45 @@ class Primitives:
         return Result("grasp", True, f"{name}: {on_part} fingers on {part}, rose "
                                      f"{risen * 100:.1f} cm, slipped {slip * 1000:.1f} mm in "
                                      f"{HOLD_TIME:.0f} s", details)
+
+    def _covered_from_above(self, obj, part, geo: P.PartGeometry, palm_z: float) -> bool:
+        """Whether other geoms of the object stand over the part — inside its footprint seen
+        from above and higher than the open knuckles of a top-down grasp (``palm_z``): the
+        hand would land on them (a bottle's neck; a remote's low buttons are no obstacle)."""
+        geoms = set(self.world.part_geoms(obj, part))
+        rest = [g for g in self._body_geoms(obj) if g not in geoms]
+        if not rest:
+            return False
+        pts = P.points_of(self.model, self.data, rest)
+        lo, hi = geo.span(geo.across)
+        near = np.linalg.norm(pts[:, :2] - geo.centre[:2], axis=1) < 0.5 * (hi - lo)
+        return bool(np.any(near & (pts[:, 2] > palm_z)))
+
+    def _side_grasps(self, geo: P.PartGeometry):
+        """Candidate (TCP target, hand rotation, approach direction) of a grasp from the side.
+
+        The hand approaches along a unit vector a, horizontal heading h tilted down by t;
+        fingers close across it: hand z = −a, hand x = ±(world z made orthogonal to a)
+        (fingers 2 and 3 one above the other, finger 1 opposite). Headings start radially
+        away from the arm's base and fan out; tilts 0–0.9 rad (the Jaco cannot hold its hand
+        horizontal close to its base). The TCP sits 5 mm past the part's axis, at least 5 cm
+        above the table so the lower finger clears it.
+        """
+        z = min(max(geo.centre[2], self.world.table_top_z + 0.05), geo.top - 0.01)
+        radial = math.atan2(geo.centre[1], geo.centre[0])
+        out = []
+        for tilt in (0.0, 0.3, 0.6, 0.9):
+            for k in (0, 1, -1, 2, -2, 3, -3, 4):
+                heading = radial + k * math.pi / 4
+                a = np.array([math.cos(heading) * math.cos(tilt),
+                              math.sin(heading) * math.cos(tilt), -math.sin(tilt)])
+                target = np.array([geo.centre[0], geo.centre[1], z]) + 0.005 * a
+                for up in (1.0, -1.0):
+                    zc = -a
+                    x = np.array([0.0, 0.0, up]) - up * zc[2] * zc
+                    x /= np.linalg.norm(x)
+                    out.append((target, np.column_stack([x, np.cross(zc, x), zc]), a))
+        return out
 
     def _grasp_placement(self, obj, part, geo: P.PartGeometry, axis, centre, z):
         """Shift along the part's axis and hand yaws, best first, that keep the fingers'

@@ -60,7 +60,7 @@ BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
 SCOOP_PASS = 0.03                 # m
-SCOOP_TILT = math.radians(25)     # scoop's front down: the handle clears the rim
+SCOOP_TILT = math.radians(35)     # scoop's front down: the handle clears the rim
 INSERT_DEPTH = 0.01               # m below the rim
 CONTACT_STEP = 0.003              # m: guarded approach overshoot per call
 
@@ -619,3 +619,122 @@ class ToolUse:
             return Result("insertInTo", False, f"{label}: {obj} slipped out of the hand; {text}",
                           details)
         return Result("insertInTo", ok, f"{label}: {text}", details)
+
+    # --- scoopWith -------------------------------------------------------------------------
+    def scoop_with(self, obj: str, part: str, target) -> Result:
+        """Draw the held scoop through the target container's contents and lift it out; on a
+        target with no cavity (the table by default) slide it along the surface."""
+        label = f"scoopWith {part}({obj}) → {self._target_name(target)}"
+        failed = self._not_held("scoopWith", label, obj)
+        if failed:
+            return failed
+        frame = self._cavity_frame(target) if target is not None else "no cavity"
+        if isinstance(frame, str):
+            return self._scoop_surface(label, obj, part, target)
+        cavity, t_pos, t_rot = frame
+        u, point = self._tool_frame(obj, part)
+        pts0 = self._points(self.world.part_geoms(obj, part))
+        half = 0.5 * (np.max(pts0 @ u) - np.min(pts0 @ u))     # half the scoop's length
+        centre = t_pos + t_rot @ [0, 0, cavity.floor]
+        rim_z = float((t_pos + t_rot @ [0, 0, cavity.rim])[2])
+        # Enter a little short of the centre, tilted front-down so the handle clears the
+        # near rim, draw forward until the front nears the far wall.
+        reach = max(0.0, cavity.radius - half * math.cos(SCOOP_TILT) - 0.006)
+        enter_off, leave_off = -0.01, min(reach, 0.01 + SCOOP_PASS)
+        depth = 0.025
+        radial = math.atan2(centre[1], centre[0])
+        heading_now = math.atan2(u[1], u[0])
+        reason, chosen = None, None
+        for k in (0, 1, -1, 2, -2, 3, -3, 4):
+            heading = radial + k * math.pi / 4
+            turn = _rot([0, 0, 1.0], heading - heading_now)
+            d = np.array([math.cos(heading), math.sin(heading), 0.0])
+            tilt = _rot(np.cross([0.0, 0.0, 1.0], d), SCOOP_TILT) @ turn
+            low = centre + [0, 0, depth]
+            poses = [("above the container", *self._tcp_for(point, low + enter_off * d
+                                                            + [0, 0, rim_z - low[2] + 0.06], tilt)),
+                     ("scoop start", *self._tcp_for(point, low + enter_off * d, tilt)),
+                     ("scoop end", *self._tcp_for(point, low + leave_off * d, tilt)),
+                     ("level", *self._tcp_for(point, low + leave_off * d + [0, 0, 0.01], turn)),
+                     ("lift out", *self._tcp_for(point, low + leave_off * d
+                                                 + [0, 0, rim_z - low[2] + 0.08], turn))]
+            plan = self.prim._plan([p for p in poses], label, free=())
+            if plan is None:
+                chosen = (d, poses)
+                break
+            reason = reason or plan
+        if chosen is None:
+            return Result("scoopWith", False, reason)
+        d, poses = chosen
+        tool = list(self.world.part_geoms(obj, part))
+        held = frozenset(self._object_geoms(obj))
+        others = frozenset(range(self.model.ngeom)) - held - self.arm.robot_geoms
+        liquid = next((lq for lq in self.liquids.values() if lq.inside(self.world, target[0])),
+                      None)
+        track = {"along": [], "hit": None}
+
+        def hook():
+            c = self.data.geom_xpos[tool].mean(axis=0)
+            if self._inside_cavity(target, [c])[0]:
+                track["along"].append(float(c @ d))
+        self.arm.step_hooks.append(hook)
+        try:
+            motion = self.arm.move_to(poses[0][1], poses[0][2], what="above the container")
+            if motion.ok:
+                motion = self.arm.move_line(poses[1][1], poses[1][2], speed=0.05,
+                                            what="into the container",
+                                            guard=lambda: self.arm.hand_touches(others))
+            if motion.ok and not motion.stopped_by_guard:
+                motion = self.arm.move_line(poses[2][1], poses[2][2], speed=0.03,
+                                            what="through the contents")
+                q_level = self.arm.solve_ik(poses[3][1], poses[3][2], q_start=self.arm.q)
+                if q_level is not None:
+                    self._sweep([q_level], scale=0.4)
+                motion = self.arm.move_line(poses[4][1], poses[4][2], speed=0.05,
+                                            what="lift out")
+        finally:
+            self.arm.step_hooks.remove(hook)
+        self.arm.wait(0.5)
+        passed = (max(track["along"]) - min(track["along"])) if track["along"] else 0.0
+        details = {"passed_m": passed}
+        text = (f"{part} went {passed * 100:.1f} cm through the cavity of {target[0]} "
+                f"(need {SCOOP_PASS * 100:.0f} cm)")
+        ok = passed >= SCOOP_PASS
+        if liquid is not None:
+            carried = self._drops_in(obj, part, liquid)
+            details["carried"] = carried
+            text += f", came out with {carried} drop(s)"
+            ok = ok and carried >= 1
+        if motion.stopped_by_guard:
+            ok = False
+            text += f"; the hand hit {self.prim._label_names(self.prim._hand_contacts() - held)}"
+        elif not motion.ok:
+            ok = False
+            text += f"; {motion.reason}"
+        return self._finish("scoopWith", label, ok, text, details, obj)
+
+    def _drops_in(self, obj: str, part: str, liquid: L.Liquid) -> int:
+        """Drops resting in the tool part: inside its geoms' box in the object's frame,
+        up to a drop's diameter above its floor."""
+        body = self.world.object_body(obj)
+        pos, rot = self.data.xpos[body], self.data.xmat[body].reshape(3, 3)
+        local = (self._points(self.world.part_geoms(obj, part)) - pos) @ rot
+        lo, hi = local.min(axis=0), local.max(axis=0)
+        drops = (liquid.positions(self.data) - pos) @ rot
+        inside = np.all((drops > lo - 0.002) & (drops < hi + [0.002, 0.002, 2 * liquid.radius]),
+                        axis=1)
+        return int(inside.sum())
+
+    def _scoop_surface(self, label, obj, part, target) -> Result:
+        failed, frame = self._to_surface("scoopWith", label, obj, part, target, SCOOP_TILT / 2)
+        if failed:
+            return failed
+        u, rot, _, _ = frame
+        lengths, reason = self._strokes(obj, part, target, [0.06 * u], rot, label)
+        best = max(lengths or [0.0])
+        ok = best >= SCOOP_PASS and not reason
+        text = (f"no cavity: {part} slid {best * 100:.1f} cm along "
+                f"{self._target_name(target)} in contact (need {SCOOP_PASS * 100:.0f} cm)")
+        if reason:
+            text += f"; {reason}"
+        return self._finish("scoopWith", label, ok, text, {"strokes_m": lengths}, obj)
