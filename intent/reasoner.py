@@ -18,6 +18,7 @@ re-grounding.
 from __future__ import annotations
 
 import random
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -69,7 +70,8 @@ class Reasoner:
         # replace it when it re-reads the file under its lock), see the ``learner`` property.
         self._learner = None if self.profile is not None else (
             learner if learner is not None else _default_learner())
-        self._prepared: dict[tuple, _Prepared] = {}
+        # Most recently used last; bounded like the engine's own caches.
+        self._prepared: OrderedDict[tuple, _Prepared] = OrderedDict()
 
     # -- scenes ---------------------------------------------------------------------------
 
@@ -118,6 +120,10 @@ class Reasoner:
             prepared = _Prepared(compiled, list(self.engine.fusion_instances(scene)),
                                  compiled.evaluate(None))
             self._prepared[key] = prepared
+            while len(self._prepared) > max(1, self.engine.max_cached):
+                self._prepared.popitem(last=False)
+        else:
+            self._prepared.move_to_end(key)
         return prepared
 
     # -- habits ---------------------------------------------------------------------------

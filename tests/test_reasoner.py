@@ -125,3 +125,12 @@ def test_profile_path_learner_and_second_reasoner(tmp_path):
     assert second.rank(KNIFE, mode="task")[0]["task"] == "pass"
     with pytest.raises(IntentError, match="own learner"):
         Reasoner(profile=Profile.open(path), learner=Eq2Learner())
+
+
+def test_prepared_scenes_are_bounded_like_the_engine_cache():
+    r = Reasoner()
+    r.engine.max_cached = 2
+    for name in ("knife", "mug", "chair"):
+        r.rank({"objects": [{"name": name, "confidence": 1.0}]})
+    assert len(r._prepared) == 2
+    assert [key[0][0] for key in r._prepared] == ["mug", "chair"]
