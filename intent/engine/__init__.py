@@ -160,8 +160,8 @@ class Engine:
         out, seen = [], set()
         for ans in answers:
             inst = from_answer(ans)
-            if inst.task in derivable and (inst.rule, inst.objects) not in seen:
-                seen.add((inst.rule, inst.objects))
+            if inst.task in derivable and inst not in seen:   # problog may repeat answers
+                seen.add(inst)
                 out.append(inst)
         self._fusion[key] = out
         _trim(self._fusion, self.max_cached)
