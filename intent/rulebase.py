@@ -562,6 +562,36 @@ class _Linter:
                 self.add(rc, f"rule {rid}: {len(objects)} objects, but task rules cover "
                              f"groups of {', '.join(map(str, self.rb.group_sizes)) or 'no'} "
                              "objects")
+            self.check_fusion_consistency(rc, rid, head)
+
+    def check_fusion_consistency(self, rc, rid, head) -> None:
+        """Steps act on the rule's parts and objects; one E1 target per object."""
+        objects = {str(o) for o in _list_items(head.args[2]) or []}
+        parts = {(str(p.args[0]), str(p.args[1])) for p in _list_items(head.args[3]) or []
+                 if getattr(p, "functor", None) == "part" and p.arity == 2}
+        for step in _list_items(head.args[5]) or []:
+            if getattr(step, "functor", None) != "step" or step.arity != 4:
+                self.add(rc, f"rule {rid}: {step} is not step(Action, Object, Part, Target)")
+                continue
+            obj, part, target = str(step.args[1]), str(step.args[2]), step.args[3]
+            if obj not in objects:
+                self.add(rc, f"rule {rid}: step {step} acts on {obj}, not one of the rule's "
+                             "objects")
+            if part != "none" and (obj, part) not in parts:
+                self.add(rc, f"rule {rid}: step {step} uses part({obj}, {part}), which is "
+                             "not among the rule's parts")
+            if getattr(target, "functor", None) == "on" and target.arity == 2:
+                where = (str(target.args[0]), str(target.args[1]))
+                if where not in parts:
+                    self.add(rc, f"rule {rid}: step {step} targets part({where[0]}, "
+                                 f"{where[1]}), which is not among the rule's parts")
+            elif _name(target) not in ("none", "default"):
+                self.add(rc, f"rule {rid}: step target {target} must be none, default or "
+                             "on(Object, Part)")
+        e1 = _list_items(head.args[7]) or []
+        if len(e1) != len(objects):
+            self.add(rc, f"rule {rid}: {len(e1)} E1 targets for {len(objects)} objects "
+                         "(one e1(Action, Object, Part) per object)")
 
     def check_coverage(self) -> None:
         """Every derivable (objects, task) pair has exactly one fusion instance.

@@ -125,3 +125,17 @@ def test_coverage_of_a_large_rule_base_checks_one_object_per_signature(tmp_path)
     edit(big.directory / "fusion.pl", "fusion(r24, press", "unused_rule(r24, press")
     problems = [str(p) for p in RuleBase.load(big.directory).lint()]
     assert any("task(press, remote) is derivable but no fusion rule" in p for p in problems)
+
+
+def test_fusion_steps_must_use_the_rules_parts_and_objects(logic_copy, capsys):
+    edit(logic_copy / "fusion.pl", "[step(press, O, buttonPart, none)]",
+         "[step(press, O, holdingPart, none)]")
+    edit(logic_copy / "fusion.pl", "[e1(insertInTo, O, containingPart)]) :-\n    has_part(O, containingPart).",
+         "[]) :-\n    has_part(O, containingPart).")
+    code, out = lint(logic_copy, capsys)
+    assert code == 1
+    r24 = line_of(logic_copy / "fusion.pl", "fusion(r24")
+    r23 = line_of(logic_copy / "fusion.pl", "fusion(r23")
+    assert f"fusion.pl:{r24}: rule r24: step step(press,O,holdingPart,none) uses " \
+           "part(O, holdingPart), which is not among the rule's parts" in out
+    assert f"fusion.pl:{r23}: rule r23: 0 E1 targets for 1 objects" in out
