@@ -16,9 +16,9 @@ reported, a missing check is a failure. The checks (SPEC §10):
   < 10°;
 * ``press(obj, part)`` — the hand touches the button part, its slide joint travels ≥ 75 %
   of its range, and it springs back to < 25 % after release;
-* ``hand_over()`` — the held object reaches the hand-over pose in front of the user, still
-  held by ≥ 2 fingers on the grasped part, with the rest of the object (a knife's handle,
-  when it was grasped by the blade) turned towards the user.
+* ``hand_over()`` — the held object reaches the hand-over pose in front of the user (within
+  3 cm), still held by ≥ 2 fingers on the grasped part and turned < 10° in the hand, with the
+  rest of the object (a knife's handle, when it was grasped by the blade) towards the user.
 """
 from __future__ import annotations
 
@@ -57,6 +57,7 @@ FREE_RADIUS = 0.11         # m kept free around the default place
 # height, within easy reach of their hand.
 HANDOVER_POS = np.array([0.20, -0.30, 0.98])
 USER_POS = np.array([-0.30, -0.45])
+HANDOVER_TURN = 10.0       # deg the object may turn in the hand on the way to the user
 
 
 @dataclass
@@ -669,6 +670,7 @@ class Primitives:
             return Result("handOver", False, "hand-over pose unreachable at "
                                              f"({HANDOVER_POS[0]:.2f}, {HANDOVER_POS[1]:.2f}, "
                                              f"{HANDOVER_POS[2]:.2f})")
+        in_hand0 = rot.T @ self._object_pose(obj)[1]
         lift = tcp + [0, 0, 0.05]
         self.arm.move_line(lift, rot, speed=0.08, what="lift")
         motion = self.arm.move_joints(q, speed_scale=0.6)
@@ -680,7 +682,14 @@ class Primitives:
             rest_c = P.points_of(self.model, self.data, rest).mean(axis=0)
             v = rest_c[:2] - self.arm.tcp_pose()[0][:2]
             facing = float(v @ toward / max(np.linalg.norm(v), 1e-9))
-        details = {"fingers_on_part": on_part, "pose_error": reached, "facing": facing}
+        in_hand1 = self.arm.tcp_pose()[1].T @ self._object_pose(obj)[1]
+        turned_in_hand = math.degrees(math.acos(float(np.clip(
+            (np.trace(in_hand0.T @ in_hand1) - 1) / 2, -1, 1))))
+        details = {"fingers_on_part": on_part, "pose_error": reached, "facing": facing,
+                   "turned_in_hand_deg": turned_in_hand}
+        if turned_in_hand > HANDOVER_TURN:
+            return Result("handOver", False, f"hand-over: {obj} turned {turned_in_hand:.0f} deg "
+                                             f"in the hand on the way", details)
         if on_part < 2:
             return Result("handOver", False, f"hand-over: {obj} no longer held by {part} "
                                              f"({on_part} finger(s))", details)
