@@ -64,3 +64,14 @@ def test_the_stock_measurements_are_registered():
     names = [n for n, _ in bench.MEASUREMENTS]
     assert {"rank_ms", "miss_ms", "ontology_ms"} <= set(names)
     assert len(names) == len(set(names))
+
+
+def test_bench_json_prints_the_spec_keys(capsys):
+    import json
+    from intent.cli import main
+    assert main(["bench", "--json", "--quick", "--only", "rank_ms"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) == {"rank_ms"}
+    r = out["rank_ms"]
+    assert {"warm", "naive", "ratio"} <= set(r) and r["same_result"] is True
+    assert r["ratio"] == pytest.approx(r["naive"] / r["warm"])
