@@ -26,8 +26,10 @@ trained on rendered frames), else by hand-set rules. A candidate passes the rule
   median of ``C_c`` on the annulus 8–12 px by ``glow_min``. A specular highlight on a red
   mug has red around it too, but no *more* red near it than farther out.
 
-On the rendered scenes the rules confuse small highlights on small coloured objects with
-spots far more often than the verifier (docs/perception.md has the figures).
+With the verifier a candidate is a spot when its log-odds reach ``verifier_logit``, and the
+frame has two spots ("multiple") when the runner-up is a spot within ``verifier_margin``
+log-odds of the best. With the rules the runner-up must reach ``ambiguity`` of the best
+top-hat height. docs/perception.md compares the two on rendered scenes.
 
 The answer is a :class:`LaserReading`: ``"none"``, ``"spot"`` or ``"multiple"`` (two spots of
 comparable strength: the user's intent is ambiguous).
@@ -53,7 +55,7 @@ NONE, SPOT, MULTIPLE = "none", "spot", "multiple"
 
 @dataclass(frozen=True)
 class Spot:
-    """One detected spot: centre (x, y) in pixels, colour, peak top-hat strength, area."""
+    """One detected spot: centre (x, y) px, colour, strength (verifier log-odds or top-hat), area."""
 
     x: float
     y: float
@@ -90,8 +92,9 @@ class SpotDetector:
     glow_min: float = 60.0         # laser chroma near the core above that farther out
     # The learned verifier (perception.spot_verifier.SpotVerifier) and its threshold:
     verifier: object = field(default=None, compare=False, repr=False)
-    verifier_threshold: float = 0.5
-    ambiguity: float = 0.75        # a second spot this strong (relative) makes it "multiple"
+    verifier_logit: float = 1.0    # a candidate is a spot at log-odds ≥ this
+    verifier_margin: float = 1.5   # a second spot within this many log-odds: "multiple"
+    ambiguity: float = 0.75        # rules: a second spot this strong (relative): "multiple"
 
     def candidates(self, image) -> list[tuple[int, int]]:
         """Integer (x, y) of the bright, near-white local maxima of the top-hat, strongest first."""
@@ -133,8 +136,8 @@ class SpotDetector:
         chroma = {"red": r - np.maximum(g, b), "green": g - np.maximum(r, b)}
         th = self._tophat(rgb8)
         if self.verifier is not None:
-            scores = self.verifier.score(rgb8, points)
-            kept = [(p, float(sc)) for p, sc in zip(points, scores) if sc >= self.verifier_threshold]
+            logits = self.verifier.logits(rgb8, points)
+            kept = [(p, float(lg)) for p, lg in zip(points, logits) if lg >= self.verifier_logit]
         else:
             y = rgb.sum(axis=2).astype(np.float32) / 3.0
             kept = []
@@ -150,7 +153,10 @@ class SpotDetector:
         if not spots:
             return LaserReading(NONE)
         spots.sort(key=lambda s: -s.strength)
-        strong = tuple(s for s in spots if s.strength >= self.ambiguity * spots[0].strength)
+        if self.verifier is not None:   # strengths are log-odds
+            strong = tuple(s for s in spots if s.strength >= spots[0].strength - self.verifier_margin)
+        else:                           # strengths are top-hat heights
+            strong = tuple(s for s in spots if s.strength >= self.ambiguity * spots[0].strength)
         if len(strong) > 1:
             return LaserReading(MULTIPLE, strong)
         return LaserReading(SPOT, (spots[0],))

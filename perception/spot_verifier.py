@@ -10,7 +10,7 @@ drawn spot's position is known:
         → conv 3×3 stride 2 (32) → global mean → linear → logit of "laser spot"
 
 Training examples are the candidates of each training view: positive within 3 px of the
-drawn spot, negative otherwise (weighted to balance the two). The weights (~40 kB) are
+drawn spot, negative otherwise (positives weighted by the square root of the class ratio). The weights (~40 kB) are
 stored as ``spot.pt`` beside the segmentation network's.
 """
 from __future__ import annotations
@@ -73,14 +73,19 @@ class SpotVerifier:
         torch.save({k: v.half() for k, v in self.net.state_dict().items()}, path)
         return path
 
-    def score(self, rgb: np.ndarray, points) -> np.ndarray:
+    def logits(self, rgb: np.ndarray, points) -> np.ndarray:
+        """Log-odds that each candidate point is a laser spot."""
         import torch
 
         if len(points) == 0:
             return np.zeros(0)
         x = torch.from_numpy(patches(rgb, points)).permute(0, 3, 1, 2).float().div_(127.5).sub_(1)
         with torch.inference_mode():
-            return torch.sigmoid(self.net(x)[:, 0]).numpy()
+            return self.net(x)[:, 0].numpy().astype(np.float64)
+
+    def score(self, rgb: np.ndarray, points) -> np.ndarray:
+        """Probability that each candidate point is a laser spot."""
+        return 1.0 / (1.0 + np.exp(-self.logits(rgb, points)))
 
 
 def training_patches(images: np.ndarray, spots: np.ndarray, detector) -> tuple[np.ndarray, np.ndarray]:
@@ -115,7 +120,10 @@ def train_verifier(images, spots, detector, epochs: int = 6, seed: int = 0, prog
     if n_pos == 0 or n_pos == len(Y):
         raise PerceptionError(f"{len(images)} training views give {n_pos} laser-spot candidates "
                               f"of {len(Y)}: need both spots and non-spots (render more views)")
-    pos_weight = torch.tensor((len(Y) - n_pos) / n_pos)
+    # Positives are ~1 in 20 candidates. Weighting them by the full ratio makes the verifier
+    # accept too many highlights (each frame has ~20 candidates); the square root keeps
+    # recall near 1 with far fewer false accepts.
+    pos_weight = torch.tensor(((len(Y) - n_pos) / n_pos) ** 0.5)
     net = _net()
     opt = torch.optim.Adam(net.parameters(), lr=2e-3)
     Xu = torch.from_numpy(X).permute(0, 3, 1, 2)      # uint8; scaled per batch (memory)

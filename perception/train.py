@@ -11,9 +11,13 @@ weights ``w_c = (f_c / max f)^(−1/2)`` from the class frequencies ``f_c`` of t
 labels (clipped to [1, 20]), so that thin parts (a knife's blade, a remote's buttons) are
 not drowned by the table and the background.
 
-Optimiser: AdamW with a one-cycle learning-rate schedule. Threads are capped (``threads``,
-default 2) and a wall-clock ``time_limit_s`` ends training early with what it has, so a run
-on the shared machine stays bounded.
+Optimiser: AdamW; learning rate with a 5 % linear warm-up and a cosine decay over the run,
+where the run's progress is the larger of steps done / steps planned and time spent / time
+limit. Threads are capped (``threads``, default 2) and the wall-clock ``time_limit_s`` ends
+training, annealed, with what it has, so a run on the shared machine stays bounded. (When
+the time budget runs out faster than the step budget, the schedule follows the wall clock
+and the run is not bit-for-bit reproducible; with a generous limit it is, for a given seed
+and thread count.)
 """
 from __future__ import annotations
 
@@ -119,16 +123,23 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
     w_part = torch.from_numpy(class_weights(data.parts, len(labels.parts) + 1))
     steps_per_epoch = max(1, len(data.objects) // config.batch)
     opt = torch.optim.AdamW(net.parameters(), lr=config.lr, weight_decay=config.weight_decay)
-    sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=config.lr,
-                                                total_steps=steps_per_epoch * config.epochs,
-                                                pct_start=0.15)
+    total_steps = steps_per_epoch * config.epochs
     t0 = time.monotonic()
+    step = 0
     history = []
     stopped_early = False
     for epoch in range(config.epochs):
         net.train()
         total, steps = 0.0, 0
         for img, obj, prt in _batches(data, rng, config.batch, config.crop):
+            # Learning rate: linear warm-up over 5 % of the run, then a cosine to 2 % of the
+            # peak. "The run" is the step budget or the time budget, whichever is used up
+            # first, so a run stopped by the time limit has still annealed.
+            done = max(step / total_steps, (time.monotonic() - t0) / config.time_limit_s)
+            warm = min(1.0, done / 0.05)
+            lr = config.lr * warm * (0.02 + 0.98 * 0.5 * (1 + np.cos(np.pi * min(done, 1.0))))
+            for group in opt.param_groups:
+                group["lr"] = lr
             x = model_mod.to_tensor(img)
             lo, lp = net(x)
             loss = (F.cross_entropy(lo, torch.from_numpy(obj).long(), weight=w_obj)
@@ -136,10 +147,13 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()
-            if sched.last_epoch < sched.total_steps - 1:
-                sched.step()
             total += float(loss.detach())
             steps += 1
+            step += 1
+            if steps % 25 == 0:
+                progress(f"  epoch {epoch + 1} step {steps}/{steps_per_epoch} "
+                         f"loss {total / steps:.4f} lr {lr:.2g} "
+                         f"({time.monotonic() - t0:.0f} s)")
             if time.monotonic() - t0 > config.time_limit_s:
                 stopped_early = True
                 break
