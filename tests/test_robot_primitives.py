@@ -41,6 +41,15 @@ def test_grasp_other_objects(obj, part):
     assert result.details["slip"] < P.SLIP_LIMIT
 
 
+def test_a_part_covered_from_above_is_grasped_from_the_side():
+    p = prims(("bottle",), 0)
+    result = p.grasp("bottle", "containingPart")
+    assert result.success, result.reason
+    approach = -p.arm.tcp_pose()[1][:, 2]               # the hand's approach axis
+    assert approach[2] > -0.8                           # not straight down onto the neck
+    assert p.arm.fingers_touching(p.world.part_geoms("bottle", "holdingPart")) == 0
+
+
 def test_a_wrong_part_is_never_grasped_instead(monkeypatch):
     """Aim the hand at the blade while the step asks for the handle: the grasp must notice
     that the fingers are not on the handle, let go, and say what they touched."""
@@ -70,7 +79,8 @@ def test_unreachable_grasp_is_reported_without_moving():
 
 @pytest.mark.parametrize("obj,part,seed", [("remote", "holdingPart", 0),
                                            ("mug", "containingPart", 1),
-                                           ("knife", "holdingPart", 2)])
+                                           ("knife", "holdingPart", 2),
+                                           ("chair", "supportingPart", 0)])
 def test_push_moves_the_object_by_the_part(obj, part, seed):
     p = prims((obj,), seed)
     result = p.push(obj, part)

@@ -31,8 +31,8 @@ def run(args) -> int:
     except ModuleNotFoundError as exc:
         if exc.name not in ("robot", "mujoco"):
             raise
-        raise RobotError(f"cannot import {exc.name}: install the robot extra "
-                         "(pip install -e '.[robot]')") from None
+        raise RobotError(f"cannot import {exc.name}: (re)install the package with its robot "
+                         "extra (pip install -e '.[robot]')") from None
     progress = None if args.json else (lambda msg: print(f"  {msg}", file=sys.stderr,
                                                          end="\r", flush=True))
     report = evaluate.run(trials=args.trials, seed=args.seed,
