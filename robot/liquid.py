@@ -170,7 +170,15 @@ class Liquid:
 
 
 def container_cavity(world: W.World, obj: str) -> Cavity:
-    return cavity_of(W.available_objects()[obj])
+    """The cavity of one of the world's objects (cached per object: the files are fixed)."""
+    if obj not in world.parts:
+        raise RobotError(f"object '{obj}' is not in this world (have {', '.join(world.objects)})")
+    if obj not in _CAVITIES:
+        _CAVITIES[obj] = cavity_of(W.available_objects()[obj])
+    return _CAVITIES[obj]
+
+
+_CAVITIES: dict[str, Cavity] = {}
 
 
 def add_liquid(spec: mujoco.MjSpec, container: str, n: int, asset: W.ObjectAsset,

@@ -423,15 +423,16 @@ class Primitives:
     def _free_spot(self, obj: str, dest) -> np.ndarray | None:
         """A point on the destination's top surface clear of other objects.
 
-        Default place: the free point of the reachable table region nearest its centre line
-        on the arm's side; a named part: its top, at the candidate point nearest its centre
-        with room for the held object.
+        Candidates: a 12×16 grid over the reachable table region (the default place, or
+        the table named as the destination), else a 7×7 grid over the middle 60 % of the
+        part. Kept: those farther than FREE_RADIUS from every other object's points. Chosen:
+        the one nearest (0.40, −0.15) m — in front of the arm, on the user's side — or
+        nearest the part's centre.
         """
-        others = [o for o in self.world.objects if o != obj and
-                  self.world.object_body(o) != self.world.object_body(obj)]
+        skip = {obj, dest[0] if dest else None}
         other_pts = [P.points_of(self.model, self.data, self._body_geoms(o))
-                     for o in others if o != (dest[0] if dest else None)
-                     and self.world.object_body(o) != self._table_body()]
+                     for o in self.world.objects
+                     if o not in skip and self.world.object_body(o) != self._table_body()]
         other_xy = np.vstack([p[:, :2] for p in other_pts]) if other_pts else np.zeros((0, 2))
         if dest is None or self.world.object_body(dest[0]) == self._table_body():
             (x0, x1), (y0, y1) = W.TABLE_REGION

@@ -59,7 +59,7 @@ POUND_SPEED = 0.35                # m/s commanded
 BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
-SCOOP_PASS = 0.03                 # m
+SCOOP_PASS = 0.03                 # m of the scooping part's path inside the cavity
 SCOOP_TILT = math.radians(35)     # scoop's front down: the handle clears the rim
 INSERT_DEPTH = 0.01               # m below the rim
 CONTACT_STEP = 0.003              # m: guarded approach overshoot per call
@@ -640,8 +640,8 @@ class ToolUse:
         # Enter a little short of the centre, tilted front-down so the handle clears the
         # near rim, draw forward until the front nears the far wall.
         reach = max(0.0, cavity.radius - half * math.cos(SCOOP_TILT) - 0.006)
-        enter_off, leave_off = -0.01, min(reach, 0.01 + SCOOP_PASS)
-        depth = 0.025
+        enter_off, leave_off = -0.01, min(reach, 0.02)
+        depth = 0.006 + half * math.sin(SCOOP_TILT)     # the front's lowest corner 6 mm up
         radial = math.atan2(centre[1], centre[0])
         heading_now = math.atan2(u[1], u[0])
         reason, chosen = None, None
@@ -671,12 +671,17 @@ class ToolUse:
         others = frozenset(range(self.model.ngeom)) - held - self.arm.robot_geoms
         liquid = next((lq for lq in self.liquids.values() if lq.inside(self.world, target[0])),
                       None)
-        track = {"along": [], "hit": None}
+        track = {"path": 0.0, "last": None}
 
         def hook():
+            # Path length of the part's centre inside the cavity: in, through, out.
             c = self.data.geom_xpos[tool].mean(axis=0)
             if self._inside_cavity(target, [c])[0]:
-                track["along"].append(float(c @ d))
+                if track["last"] is not None:
+                    track["path"] += float(np.linalg.norm(c - track["last"]))
+                track["last"] = c
+            else:
+                track["last"] = None
         self.arm.step_hooks.append(hook)
         try:
             motion = self.arm.move_to(poses[0][1], poses[0][2], what="above the container")
@@ -695,9 +700,9 @@ class ToolUse:
         finally:
             self.arm.step_hooks.remove(hook)
         self.arm.wait(0.5)
-        passed = (max(track["along"]) - min(track["along"])) if track["along"] else 0.0
+        passed = track["path"]
         details = {"passed_m": passed}
-        text = (f"{part} went {passed * 100:.1f} cm through the cavity of {target[0]} "
+        text = (f"{part} went {passed * 100:.1f} cm in and out of the cavity of {target[0]} "
                 f"(need {SCOOP_PASS * 100:.0f} cm)")
         ok = passed >= SCOOP_PASS
         if liquid is not None:

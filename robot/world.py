@@ -18,6 +18,7 @@ stand (``table``, ``floor`` or ``fixed``) all come from the files.
 """
 from __future__ import annotations
 
+import functools
 import math
 import re
 import xml.etree.ElementTree as ET
@@ -109,7 +110,14 @@ class ObjectAsset:
 
 def available_objects() -> dict[str, ObjectAsset]:
     """Every object that has an MJCF file, by name."""
-    return {name: ObjectAsset.load(name, path) for name, path in assets.object_files().items()}
+    return {name: _load_asset(name, path, path.stat().st_mtime_ns)
+            for name, path in assets.object_files().items()}
+
+
+@functools.lru_cache(maxsize=None)
+def _load_asset(name: str, path: Path, mtime_ns: int) -> ObjectAsset:
+    # Cached per file version: perception builds thousands of worlds.
+    return ObjectAsset.load(name, path)
 
 
 @dataclass
@@ -363,6 +371,7 @@ def _tune_contacts(model: mujoco.MjModel, object_names: list[str]) -> None:
 
 # --- placements ----------------------------------------------------------------------------
 
+@functools.lru_cache(maxsize=None)
 def _footprint(asset: ObjectAsset) -> tuple[float, float]:
     """(radius of the object's footprint about its origin, height of its lowest point)."""
     model = mujoco.MjSpec.from_file(str(asset.path)).compile()
