@@ -637,6 +637,17 @@ class ToolUse:
         half = 0.5 * (np.max(pts0 @ u) - np.min(pts0 @ u))     # half the scoop's length
         centre = t_pos + t_rot @ [0, 0, cavity.floor]
         rim_z = float((t_pos + t_rot @ [0, 0, cavity.rim])[2])
+        # Does the part fit the opening at all? Its footprint about its own centre, with
+        # the length foreshortened by the tilt, against the cavity's radius.
+        c0 = pts0.mean(axis=0)
+        along = (pts0 - c0) @ u * math.cos(SCOOP_TILT)
+        across = (pts0 - c0) @ np.cross([0.0, 0.0, 1.0], u)
+        corner = float(np.max(np.hypot(along, across)))
+        if corner >= cavity.radius:
+            return Result("scoopWith", False,
+                          f"{label}: {part} does not fit the opening of {target[0]} (it "
+                          f"reaches {corner * 100:.1f} cm from its centre, the cavity's radius "
+                          f"is {cavity.radius * 100:.1f} cm)", {"corner": corner})
         # Enter a little short of the centre, tilted front-down so the handle clears the
         # near rim, draw forward until the front nears the far wall.
         reach = max(0.0, cavity.radius - half * math.cos(SCOOP_TILT) - 0.006)
@@ -731,11 +742,11 @@ class ToolUse:
         return int(inside.sum())
 
     def _scoop_surface(self, label, obj, part, target) -> Result:
-        failed, frame = self._to_surface("scoopWith", label, obj, part, target, SCOOP_TILT / 2)
+        failed, frame = self._to_surface("scoopWith", label, obj, part, target, CUT_TILT)
         if failed:
             return failed
         u, rot, _, _ = frame
-        lengths, reason = self._strokes(obj, part, target, [0.06 * u], rot, label)
+        lengths, reason = self._strokes(obj, part, target, [0.06 * u, -0.06 * u], rot, label)
         best = max(lengths or [0.0])
         ok = best >= SCOOP_PASS and not reason
         text = (f"no cavity: {part} slid {best * 100:.1f} cm along "
