@@ -91,3 +91,27 @@ TASKS = (
                                      _step("insertInTo", "bottle", None,
                                            ("mug", "containingPart"))]),
 )
+
+# Tool-use primitives (issue 8): (tool, the part it acts with, target (object, part) or None
+# for the robot's free place on the table, drops of liquid {container: n} built into the
+# world). Each trial grasps the tool by its holdingPart first.
+TOOL_USE = {
+    "pourWith": (("bottle", "containingPart", ("mug", "containingPart"), {"bottle": 12}),
+                 ("mug", "containingPart", ("bowl", "containingPart"), {"mug": 12})),
+    "cutWith": (("knife", "cuttingPart", None, {}),
+                ("knife", "cuttingPart", ("table", "supportingPart"), {})),
+    "poundWith": (("hammer", "poundingPart", None, {}),
+                  ("hammer", "poundingPart", ("table", "supportingPart"), {})),
+    "brushWith": (("toothbrush", "brushingPart", None, {}),
+                  ("toothbrush", "brushingPart", ("table", "supportingPart"), {})),
+    "scoopWith": (("scoop", "scoopingPart", None, {}),
+                  ("scoop", "scoopingPart", ("table", "supportingPart"), {})),
+    "insertInTo": (("bottle", None, ("mug", "containingPart"), {}),
+                   ("bottle", None, ("bowl", "containingPart"), {})),
+}
+
+# Liquid for the SPEC §4 rows that pour ("objects+joined:task" -> {container: drops}).
+TASK_LIQUID = {
+    "bottle+mug:pourOut": {"bottle": 12},
+    "bottle+mug:pourIn": {"mug": 12},
+}

@@ -17,11 +17,18 @@ from typing import Callable
 
 from robot import eval_config as CFG
 from robot import executor as E
+from robot import tool_use as T
 from robot import world as W
 
 
-def _world(objects, seed):
-    return W.build_world(objects=tuple(dict.fromkeys(objects)), seed=seed, arm=True)
+def _world(objects, seed, liquid=None):
+    """(world, liquids): with ``liquid={container: drops}`` the drops are built in
+    (:mod:`robot.liquid`), else a plain world and no liquids."""
+    objects = tuple(dict.fromkeys(objects))
+    if liquid:
+        from robot import liquid as L
+        return L.build_world(objects, liquid=liquid, seed=seed, arm=True)
+    return W.build_world(objects=objects, seed=seed, arm=True), {}
 
 
 class _Tally:
@@ -59,8 +66,9 @@ class Evaluation:
         self.wall_time = 0.0
         self.progress = progress or (lambda _msg: None)
 
-    def _execute(self, objects, steps, seed, hand_over=False):
-        executor = E.Executor(_world(objects, seed), seed=seed)
+    def _execute(self, objects, steps, seed, hand_over=False, liquid=None):
+        world, liquids = _world(objects, seed, liquid)
+        executor = E.Executor(world, seed=seed, liquids=liquids)
         results = executor.run(steps, hand_over=hand_over)
         self.sim_time += executor.arm.sim_time
         self.wall_time += executor.wall_time
@@ -70,11 +78,28 @@ class Evaluation:
     def primitive(self, name: str, trials: int) -> dict:
         tally = _Tally()
         table = {"grasp": CFG.GRASP, "placeOn": CFG.PLACE_ON, "push": CFG.PUSH,
-                 "press": CFG.PRESS}[name]
+                 "press": CFG.PRESS, **CFG.TOOL_USE}[name]
         for i in range(trials):
             seed = self.seed + i
             entry = table[i % len(table)]
-            if name == "placeOn":
+            if name in CFG.TOOL_USE:
+                # Tool use: grasp the tool by its holdingPart, then act (a failed set-up
+                # grasp is counted apart, like placeOn's).
+                tool, part, target, liquid = entry
+                objects = (tool,) + ((target[0],) if target else ())
+                steps = [{"action": "grasp", "object": tool, "part": "holdingPart",
+                          "target": None},
+                         {"action": name, "object": tool, "part": part,
+                          "target": None if target is None else
+                          {"object": target[0], "part": target[1]}}]
+                results = self._execute(objects, steps, seed, liquid=liquid)
+                if not results[0]["success"]:
+                    tally.setup_failures += 1
+                    tally.failures.append(results[0]["reason"])
+                    continue
+                key = f"{tool}/{part}->{target[0] if target else E.DEFAULT_PLACE}"
+                tally.add(key, results[1]["success"], results[1]["reason"])
+            elif name == "placeOn":
                 obj, part, dest, dest_part = entry
                 objects = (obj,) if dest == E.DEFAULT_PLACE else (obj, dest)
                 steps = [{"action": "grasp", "object": obj, "part": part, "target": None},
@@ -108,11 +133,16 @@ class Evaluation:
                 skipped[key] = ("the sequence places onto a part without grasping anything "
                                 "first; it needs an object already in the hand")
                 continue
+            alone = _not_alone(steps)
+            if alone:
+                skipped[key] = alone
+                continue
             tally = _Tally()
             for i in range(trials):
                 seed = self.seed + i
                 results = self._execute(objects, steps, seed,
-                                        hand_over=task in CFG.HAND_OVER_TASKS)
+                                        hand_over=task in CFG.HAND_OVER_TASKS,
+                                        liquid=CFG.TASK_LIQUID.get(key))
                 ok = all(r["success"] for r in results)
                 why = next((r["reason"] for r in results if not r["success"]), "")
                 tally.add(key, ok, why)
@@ -136,7 +166,27 @@ def _places_before_grasping(steps) -> bool:
     return False
 
 
-def run(trials: int = 20, seed: int = 0, primitives=("grasp", "placeOn", "push", "press"),
+def _not_alone(steps) -> str | None:
+    """Why the arm cannot do a tool-use sequence by itself, or None: a pour or an insertion
+    with nothing to receive it, or a tool step with an object that was never grasped (the
+    single mug's pourIn: the mug receives, the source is someone else's)."""
+    grasped = set()
+    for step in steps:
+        if step["action"] == "grasp":
+            grasped.add(step["object"])
+        elif step["action"] in T.ToolUse.ACTIONS:
+            if step["object"] not in grasped:
+                return (f"{step['action']} acts with {step['object']} without grasping it: "
+                        f"the arm alone has nothing to do it with (needs a second object "
+                        f"or the user)")
+            if step["action"] in T.ToolUse.NEEDS_TARGET and step.get("target") is None:
+                return (f"{step['action']} with {step['object']} names no receiving "
+                        f"container: the arm alone cannot do it (needs a second object)")
+    return None
+
+
+def run(trials: int = 20, seed: int = 0,
+        primitives=("grasp", "placeOn", "push", "press") + tuple(T.ToolUse.ACTIONS),
         tasks: bool = True, progress=None) -> dict:
     """The ``robot-eval`` report (SPEC §8 shape plus details)."""
     ev = Evaluation(seed=seed, progress=progress)

@@ -4,8 +4,9 @@ Input: the steps of a candidate in the SPEC §8 JSON form
 ``[{"action", "object", "part", "target": {"object", "part"} | null}]`` (or
 :class:`intent.engine.Step`-like objects with the same attributes, ``target`` a tuple).
 Output: one ``{"action", "success", "reason"}`` per step, in order. A step after a failed one
-is not run and says so; an action without a primitive yet (pourWith, cutWith, poundWith,
-brushWith, scoopWith, insertInTo) is reported as not implemented — never faked.
+is not run and says so; an action without a primitive is reported as not implemented —
+never faked. The tool-use actions (pourWith, cutWith, poundWith, brushWith, scoopWith,
+insertInTo) run through :class:`robot.tool_use.ToolUse` with the world's liquid, if any.
 
 What ``placeOn`` puts where (SPEC §4):
 
@@ -27,12 +28,13 @@ import time
 from intent.errors import RobotError
 from robot import control as C
 from robot import primitives as P
+from robot import tool_use as T
 from robot import world as W
 
 DEFAULT_PLACE = "default"
 
 # The primitives that exist; every other action of the rule base is reported as missing.
-IMPLEMENTED = ("grasp", "placeOn", "push", "press")
+IMPLEMENTED = ("grasp", "placeOn", "push", "press") + tuple(T.ToolUse.ACTIONS)
 
 
 def parse_steps(steps) -> list[tuple[str, str, str | None, tuple[str, str | None] | None]]:
@@ -68,10 +70,12 @@ def parse_steps(steps) -> list[tuple[str, str, str | None, tuple[str, str | None
 class Executor:
     """Carries out action sequences in one world with one arm."""
 
-    def __init__(self, world: W.World, seed: int = 0):
+    def __init__(self, world: W.World, seed: int = 0, liquids=None):
         self.world = world
         self.arm = C.Arm(world, seed=seed)
         self.primitives = P.Primitives(self.arm)
+        # The tool-use actions (robot.tool_use); ``liquids`` from robot.liquid.build_world.
+        self.tools = T.ToolUse(self.primitives, liquids)
         self.wall_time = 0.0          # s spent executing (planning included)
 
     @property
@@ -122,6 +126,8 @@ class Executor:
         if action not in IMPLEMENTED:
             return P.Result(action, False, f"{label}: no {action} primitive yet "
                                            f"(not implemented)")
+        if action in T.ToolUse.ACTIONS:
+            return self.tools.run(action, obj, part, target)
         if part is None and action != "placeOn":
             return P.Result(action, False, f"{label}: the step names no part")
         if action == "grasp":

@@ -46,6 +46,10 @@ TERMINAL_SPEED = 0.3    # m/s
 SPACING = 0.0005        # m extra between lattice neighbours
 LINER_WALL = 0.003      # m: a solid container's wall thickness, inside its outer geoms
 LINER_BITS = 8          # contype/conaffinity bit of the liner (the Jaco uses 1 and 2); drops carry 1 | 8
+# A contact takes the condim and friction of its higher-priority geom: the drops' priority
+# keeps every drop contact frictionless (objects carry condim 4 and friction 0.5, the floor
+# priority 1), so a drop slides off a tilted wall instead of sticking to it.
+PRIORITY = 5
 CONTAINING = "containingPart"
 PREFIX = "liquid"       # geoms "liquid/<container>_drop<k>", unlabelled for world.geom_label
 
@@ -207,7 +211,7 @@ def add_liquid(spec: mujoco.MjSpec, container: str, n: int, asset: W.ObjectAsset
         joint.damping = [mass * 9.81 / TERMINAL_SPEED, 0.0, 0.0]
 
         drop.add_geom(name=f"{PREFIX}/{container}_drop{k}", type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                      size=[radius, 0, 0], density=DENSITY, condim=1,
+                      size=[radius, 0, 0], density=DENSITY, condim=1, priority=PRIORITY,
                       contype=1 | LINER_BITS, conaffinity=1 | LINER_BITS,
                       rgba=[0.25, 0.5, 0.95, 1])
         others = ([container] if cavity.solid else []) + hand

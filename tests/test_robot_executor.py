@@ -27,11 +27,13 @@ def test_a_two_step_sequence_runs_in_order():
 
 
 def test_missing_primitives_are_reported_not_faked_and_later_steps_not_run():
+    # Every action of the rule base has a primitive now (tool use: robot.tool_use), so an
+    # action the executor does not know stands in for a missing one.
     ex = E.Executor(W.build_world(objects=("knife", "table"), seed=0))
-    results = ex.run([step("cutWith", "knife", "cuttingPart", ("table", "supportingPart")),
+    results = ex.run([step("stirWith", "knife", "cuttingPart", ("table", "supportingPart")),
                       step("push", "knife", "holdingPart")])
-    assert results[0] == {"action": "cutWith", "success": False,
-                          "reason": "cutWith cuttingPart(knife): no cutWith primitive yet "
+    assert results[0] == {"action": "stirWith", "success": False,
+                          "reason": "stirWith cuttingPart(knife): no stirWith primitive yet "
                                     "(not implemented)"}
     assert results[1]["success"] is False and "not run: step 1 failed" in results[1]["reason"]
     assert ex.arm.sim_time == 0.0

@@ -7,7 +7,9 @@ import sys
 
 HELP = "success rates of the Jaco's primitives and tasks over random placements (MuJoCo)"
 
-PRIMITIVES = ("grasp", "placeOn", "push", "press")
+PRIMITIVES = ("grasp", "placeOn", "push", "press",
+              # tool use (robot.tool_use; names kept here so --help needs no mujoco import)
+              "pourWith", "cutWith", "poundWith", "brushWith", "scoopWith", "insertInTo")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
