@@ -215,11 +215,13 @@ class Arm:
 
     # --- joint servo -----------------------------------------------------------------------
     def move_joints(self, q_target, guard: Callable[[], bool] | None = None,
-                    speed_scale: float = 1.0) -> Motion:
+                    speed_scale: float = 1.0, tolerance: float | None = None) -> Motion:
         """Drive the set-points to ``q_target`` at the joint speed limits, then settle.
 
         Unlimited joints take the short way round (wrap-around), limited ones go straight.
         ``guard`` is polled every step; when it returns True the arm stops where it is.
+        ``tolerance`` (rad) accepts a residual joint error after settling (default: only
+        SETTLE_TOL), for moves that do not need millimetres.
         """
         q_now = self.q
         delta = np.asarray(q_target, float) - q_now
@@ -227,9 +229,10 @@ class Arm:
         goal = q_now + delta
         speed = np.asarray(JOINT_SPEED) * speed_scale
         duration = float(np.max(np.abs(delta) / speed))
-        return self._follow([q_now, goal], [0.0, max(duration, self.model.opt.timestep)], guard)
+        return self._follow([q_now, goal], [0.0, max(duration, self.model.opt.timestep)], guard,
+                            tolerance)
 
-    def _follow(self, points, times, guard) -> Motion:
+    def _follow(self, points, times, guard, tolerance: float | None = None) -> Motion:
         """Follow the joint path through ``points`` (nominal arrival ``times`` at constant
         speed), stepping physics, then settle on the last point.
 
@@ -288,6 +291,8 @@ class Arm:
                 self.hold()
                 return Motion(True, "stopped on contact", stopped_by_guard=True)
         err = float(np.max(np.abs(self.q - points[-1])))
+        if tolerance is not None and err < tolerance:
+            return Motion(True, f"settled within {err:.3f} rad")
         return Motion(False, f"arm did not settle (joint error {err:.3f} rad)")
 
     def hold(self) -> None:
@@ -313,7 +318,8 @@ class Arm:
         return qs
 
     def move_line(self, pos, rot=None, speed: float = LINEAR_SPEED,
-                  guard: Callable[[], bool] | None = None, what: str = "target") -> Motion:
+                  guard: Callable[[], bool] | None = None, what: str = "target",
+                  tolerance: float | None = None) -> Motion:
         """Straight TCP line to ``pos``; checked end to end before the arm moves."""
         qs = self.plan_line(pos, rot)
         if qs is None:
@@ -327,7 +333,7 @@ class Arm:
         for a, b in zip(qs[:-1], qs[1:]):
             dt = max(step_time, float(np.max(np.abs(b - a) / np.asarray(JOINT_SPEED))))
             times.append(times[-1] + dt)
-        return self._follow(qs, times, guard)
+        return self._follow(qs, times, guard, tolerance)
 
     def move_to(self, pos, rot=None, guard=None, what: str = "target") -> Motion:
         """Free (joint-space) move to a TCP pose; reachability checked first."""

@@ -50,7 +50,8 @@ PALM_ABOVE_TCP = 0.022     # m from the TCP up to the open knuckles' underside (
 HAND_HALF_LENGTH = 0.05    # m: fingers 2 and 3 reach ±0.045 m along the hand's x axis
 KNUCKLE_GAP = 0.044       # m between the open knuckles' inner faces
 HAND_OPENING = 0.095      # m: widest part the open fingertips go around (10.8 cm less margin)
-PUSH_LANE = 0.05           # m: half-width of the strip the closed fist sweeps
+PUSH_LANE = 0.06           # m: half-width of the strip the closed fist sweeps
+PUSH_TOLERANCE = 0.03     # rad of joint error a push start may keep (its approach is guarded)
 PUSH_GAP = 0.07            # m from the fist's axis back from the part's near face at the start
 FREE_RADIUS = 0.11         # m kept free around the default place
 # The hand-over pose: in front of the user (who sits at −y beside the arm's base), at chest
@@ -465,11 +466,11 @@ class Primitives:
     def push(self, obj: str, part: str, distance: float = PUSH_DISTANCE) -> Result:
         """Push the object by its part ``distance`` metres along the floor or table.
 
-        Direction: of 16 headings (radially away from the arm's base first, then fanning
-        out, the part's own axes included), the first whose lane — the strip the closed fist
-        sweeps, aimed through the object's centre of mass as far as the part allows — meets
-        the named part before any other geom of the object, and whose poses are reachable
-        and collision-free. The fist approaches until it touches the object, then pushes
+        Direction: of 20 headings (every 22.5°, and the part's own axes), those whose lane —
+        the strip the closed fist sweeps, aimed through the object's centre of mass as far
+        as the part allows — meets the named part before any other geom of the object;
+        of those, lanes through the centre of mass first, then nearest the radial direction
+        away from the arm's base; the first whose poses are reachable and collision-free. The fist approaches until it touches the object, then pushes
         ``distance`` further; success is judged on the centre of mass.
         """
         name = f"push {part}({obj})"
@@ -487,8 +488,8 @@ class Primitives:
         headings = [radial + k * math.pi / 8 for k in range(16)]
         headings += [math.atan2(geo.axis[1], geo.axis[0]) + k * math.pi / 2 for k in range(4)]
         headings.sort(key=lambda h: abs(C.wrap(h - radial)))
-        chosen, plan = None, None
         self.arm.close_hand(timeout=0.6)      # plan with the fist the push is made with
+        lanes = []
         for heading in headings:
             d = np.array([math.cos(heading), math.sin(heading), 0.0])
             v = np.cross([0.0, 0.0, 1.0], d)
@@ -499,22 +500,35 @@ class Primitives:
             aim = geo.centre + lateral * v
             near_face = geo.span(d)[0] - (aim - geo.centre) @ d
             z = max(floor + FINGER_REACH_BELOW + 0.006, min(geo.centre[2], geo.top - 0.005))
+            raised = False
             if len(rest_pts):
                 rel = rest_pts - aim
                 lane = (np.abs(rel @ v) < PUSH_LANE) & (rel @ d < near_face + 0.005)
                 blocking = lane & (rest_pts[:, 2] > z - FINGER_REACH_BELOW)
                 if np.any(blocking):
+                    raised = True
                     # Over the obstacle if the part stands above it (a switch's rocker).
                     z = float(rest_pts[blocking, 2].max()) + FINGER_REACH_BELOW + 0.003
                     if z - FINGER_REACH_BELOW > geo.top - 0.003:
                         continue
             start = aim + (near_face - PUSH_GAP) * d
             start[2] = z
+            # A push whose line misses the centre of mass turns the object instead of
+            # moving it: lanes through it (within 1 cm) first, then nearest the radial one.
+            misses = abs(com_v - lateral)
+            # Going over another part (raised) only when nothing else is left.
+            lanes.append(((raised, round(max(misses - 0.01, 0.0), 3),
+                           abs(C.wrap(heading - radial))), d, v, start))
+        lanes.sort(key=lambda lane: lane[0])
+        chosen, plan = None, None
+        for _, d, v, start in lanes:
             # The closed fist's flat side leads: fingers 2 and 3 side by side along the
             # hand's x (knuckle and tip both ~0.035 m out), not the knuckles that stick out
             # 0.047 m along −y and meet an edge before the fingertips do.
             rot = C.top_down(d[:2])
-            plan = self._plan([("above the push start", start + [0, 0, APPROACH], rot),
+            # Arrive high above the start (clear of table edges) and go down in a line.
+            via = start + [0, 0, max(APPROACH, self.world.table_top_z + 0.10 - start[2])]
+            plan = self._plan([("above the push start", via, rot),
                                ("push start", start, rot),
                                ("push end", start + (PUSH_GAP + distance + 0.02) * d, rot)],
                               name, free=(0, 1))
@@ -524,10 +538,10 @@ class Primitives:
         if chosen is None:
             return Result("push", False, plan or f"{name}: no approach reaches {part} first")
         d, v, start, rot = chosen
-        motion = self.arm.move_to(start + [0, 0, APPROACH], rot, what="above the push start")
+        motion = self.arm.move_joints(self.planned[0], tolerance=PUSH_TOLERANCE)
         if not motion.ok:
             return Result("push", False, f"{name}: {motion.reason}")
-        motion = self.arm.move_line(start, rot, speed=0.08,
+        motion = self.arm.move_line(start, rot, speed=0.08, tolerance=PUSH_TOLERANCE,
                                     guard=lambda: self.arm.hand_touches(), what="push start")
         if not motion.ok or motion.stopped_by_guard:
             touched = self._hand_contacts()
