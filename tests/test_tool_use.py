@@ -1,0 +1,195 @@
+"""Tool use (issue 8): liquid drops, the six tool-use actions and their success checks,
+the SPEC §4 multi-object rows through the executor. Seeded trials, small N."""
+import math
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+
+from intent.errors import RobotError  # noqa: E402
+from robot import eval_config as CFG  # noqa: E402
+from robot import evaluate  # noqa: E402
+from robot import executor as E  # noqa: E402
+from robot import liquid as L  # noqa: E402
+from robot import tool_use as T  # noqa: E402
+from robot import world as W  # noqa: E402
+from robot.control import Arm  # noqa: E402
+from robot.primitives import Primitives  # noqa: E402
+
+
+def tools(objects, seed, liquid=None):
+    if liquid:
+        world, liquids = L.build_world(objects, liquid=liquid, seed=seed)
+    else:
+        world, liquids = W.build_world(objects, seed=seed), {}
+    arm = Arm(world, seed=seed)
+    prims = Primitives(arm)
+    return world, arm, prims, T.ToolUse(prims, liquids), liquids
+
+
+def held(objects, tool, seed, liquid=None):
+    world, arm, prims, use, liquids = tools(objects, seed, liquid)
+    grasp = prims.grasp(tool, "holdingPart")
+    assert grasp.success, grasp.reason
+    return world, arm, prims, use, liquids
+
+
+# --- liquid ------------------------------------------------------------------------------
+
+def test_cavities_read_from_the_container_files():
+    catalogue = W.available_objects()
+    bottle = L.cavity_of(catalogue["bottle"])
+    assert bottle.solid                       # stacked cylinders: a liner holds the drops
+    assert bottle.radius == pytest.approx(0.014 - L.LINER_WALL)    # the neck, less a wall
+    assert bottle.rim == pytest.approx(0.19)   # open at the top of the neck
+    mug = L.cavity_of(catalogue["mug"])
+    assert not mug.solid
+    assert mug.floor == pytest.approx(0.006) and mug.rim == pytest.approx(0.09)
+    assert 0.030 < mug.radius < 0.037          # the inner faces of the wall segments
+    with pytest.raises(RobotError, match="knife.*no containingPart"):
+        L.cavity_of(catalogue["knife"])
+
+
+def test_lattice_fills_from_the_floor_and_refuses_overfilling():
+    cavity = L.Cavity(radius=0.011, floor=0.003, rim=0.19, solid=True)
+    pts = L.lattice(cavity, 12)
+    assert len(pts) == 12 and np.all(np.diff(pts[:, 2]) > 0)    # one column up the neck
+    assert pts[0, 2] == pytest.approx(0.003 + L.RADIUS + L.SPACING)
+    with pytest.raises(RobotError, match="only 17 drops"):
+        L.lattice(cavity, 40)
+
+
+def test_drops_rest_inside_their_container_and_are_unlabelled():
+    world, liquids = L.build_world(("bottle", "mug"), liquid={"bottle": 12, "mug": 10}, seed=1,
+                                   arm=False)
+    for _ in range(500):                       # 1 s: they settle, nothing leaks
+        mujoco.mj_step(world.model, world.data)
+    assert liquids["bottle"].inside(world, "bottle") == 12
+    assert liquids["mug"].inside(world, "mug") == 10
+    assert liquids["bottle"].inside(world, "mug") == 0
+    assert all(world.geom_label(g) is None for g in liquids["mug"].geoms)
+    plain = W.build_world(("bottle", "mug"), seed=1, arm=False)
+    for obj in ("bottle", "mug"):     # the same labelled geoms as the world without liquid
+        assert ({world.model.geom(g).name for g in world.part_geoms(obj)}
+                == {plain.model.geom(g).name for g in plain.part_geoms(obj)})
+
+
+def test_liquid_for_an_object_not_in_the_world_is_refused():
+    with pytest.raises(RobotError, match="liquid for 'cup': not one of the world's objects"):
+        L.build_world(("mug",), liquid={"cup": 5})
+
+
+# --- the six actions ---------------------------------------------------------------------
+
+def test_pour_from_the_bottle_lands_most_drops_in_the_mug():
+    world, arm, _, use, liquids = held(("bottle", "mug"), "bottle", seed=1,
+                                       liquid={"bottle": 12})
+    result = use.pour_with("bottle", "containingPart", ("mug", "containingPart"))
+    assert result.success, result.reason
+    assert result.details["max_tilt_deg"] >= math.degrees(T.POUR_ANGLE)
+    assert result.details["mouth_over_target"]
+    assert result.details["landed"] >= T.POUR_FRACTION * 12
+    assert liquids["bottle"].inside(world, "mug") == result.details["landed"]
+    assert arm.sim_time / arm.wall_time > 1
+
+
+def test_pour_needs_the_container_in_the_hand_and_a_receiver():
+    _, _, prims, use, _ = tools(("bottle", "mug"), seed=1, liquid={"bottle": 4})
+    result = use.run("pourWith", "bottle", "containingPart", ("mug", "containingPart"))
+    assert not result.success and "bottle is not in the hand" in result.reason
+    assert prims.grasp("bottle", "holdingPart").success
+    result = use.run("pourWith", "bottle", "containingPart", None)
+    assert not result.success and "nothing to pour into" in result.reason
+    result = use.run("pourWith", "mug", "containingPart", ("bottle", "containingPart"))
+    assert not result.success and "the hand holds bottle, not mug" in result.reason
+
+
+def test_cut_strokes_the_blade_along_the_table():
+    _, _, _, use, _ = held(("knife", "table"), "knife", seed=0)
+    result = use.run("cutWith", "knife", "cuttingPart", ("table", "supportingPart"))
+    assert result.success, result.reason
+    assert max(result.details["strokes_m"]) >= T.CUT_STROKE
+
+
+def test_a_short_cut_fails_its_check_with_the_stroke_length(monkeypatch):
+    monkeypatch.setattr(T, "CUT_LENGTH", 0.025)
+    _, _, _, use, _ = held(("knife",), "knife", seed=0)
+    result = use.run("cutWith", "knife", "cuttingPart", None)
+    assert not result.success
+    assert "longest stroke in contact" in result.reason and "need 5 cm" in result.reason
+    assert max(result.details["strokes_m"]) < T.CUT_STROKE
+
+
+def test_pound_hits_the_table_with_the_head_fast_enough():
+    _, _, _, use, _ = held(("hammer",), "hammer", seed=0)
+    result = use.run("poundWith", "hammer", "poundingPart", ("default", None))
+    assert result.success, result.reason
+    assert len(result.details["impact_speeds"]) == T.BLOWS
+    assert min(result.details["impact_speeds"]) >= T.IMPACT_SPEED
+
+
+def test_a_slow_blow_is_no_pound(monkeypatch):
+    monkeypatch.setattr(T, "POUND_SPEED", 0.01)
+    _, _, _, use, _ = held(("hammer",), "hammer", seed=0)
+    result = use.run("poundWith", "hammer", "poundingPart", None)
+    assert not result.success and "impact speeds" in result.reason
+    assert max(result.details["impact_speeds"]) < T.IMPACT_SPEED
+
+
+def test_brush_makes_two_strokes_in_contact():
+    _, _, _, use, _ = held(("toothbrush",), "toothbrush", seed=0)
+    result = use.run("brushWith", "toothbrush", "brushingPart", None)
+    assert result.success, result.reason
+    assert result.details["strokes"] >= T.BRUSH_STROKES
+
+
+def test_scoop_slides_on_the_table_and_refuses_a_bowl_it_cannot_enter():
+    _, _, _, use, _ = held(("scoop", "bowl"), "scoop", seed=0, liquid={"bowl": 10})
+    result = use.run("scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    assert not result.success and "does not fit the opening of bowl" in result.reason
+    result = use.run("scoopWith", "scoop", "scoopingPart", None)
+    assert result.success, result.reason
+    assert max(result.details["strokes_m"]) >= T.SCOOP_PASS
+
+
+def test_insert_puts_the_bottle_tip_into_the_mug():
+    _, _, prims, use, _ = held(("bottle", "mug"), "bottle", seed=0)
+    result = use.run("insertInTo", "bottle", None, ("mug", "containingPart"))
+    assert result.success, result.reason
+    assert result.details["inside"] and result.details["tip_below_rim"] >= T.INSERT_DEPTH
+    assert prims.held == ("bottle", "holdingPart")
+
+
+def test_unknown_tool_action_is_an_error():
+    _, _, _, use, _ = tools(("knife",), seed=0)
+    with pytest.raises(RobotError, match="stirWith: not a tool-use action"):
+        use.run("stirWith", "knife", "cuttingPart", None)
+
+
+# --- SPEC §4 multi-object rows, end to end ------------------------------------------------
+
+def _row(key):
+    for objects, task, steps in CFG.TASKS:
+        if f"{'+'.join(objects)}:{task}" == key:
+            return objects, steps
+    raise KeyError(key)
+
+
+@pytest.mark.parametrize("key,seed", [("knife+table:use", 0), ("bottle+mug:pourOut", 1),
+                                      ("bottle+mug:insertIn", 0)])
+def test_spec_rows_run_end_to_end_through_the_executor(key, seed):
+    objects, steps = _row(key)
+    world, liquids = evaluate._world(objects, seed, CFG.TASK_LIQUID.get(key))
+    results = E.Executor(world, seed=seed, liquids=liquids).run(steps)
+    assert [r["action"] for r in results] == [s["action"] for s in steps]
+    assert all(r["success"] for r in results), results
+
+
+def test_rows_the_arm_cannot_do_alone_are_named_with_the_reason():
+    _, pour_in = _row("mug:pourIn")
+    assert "without grasping it" in evaluate._not_alone(pour_in)
+    _, pour_out = _row("mug:pourOut")
+    assert "names no receiving container" in evaluate._not_alone(pour_out)
+    _, use = _row("knife+table:use")
+    assert evaluate._not_alone(use) is None
