@@ -172,9 +172,16 @@ class SceneRenderer:
     # --- rendering ----------------------------------------------------------------------
     def render_clean(self, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(RGB, object classes, part classes) of one randomised view, no spot, no noise."""
+        self._randomise(rng)
+        return self._render()
+
+    def render_as_built(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(RGB, object classes, part classes) with the world's own camera, light and colours."""
+        return self._render()
+
+    def _render(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         import mujoco
 
-        self._randomise(rng)
         r = self._renderer
         r.update_scene(self.world.data, self.config.camera)
         rgb = r.render().copy()
@@ -246,6 +253,41 @@ def place_spot(view: View, rng: np.random.Generator, labels: LabelSpace, config:
         centre = (float(xs[i]), float(ys[i]))
         view.spot, view.spot_style, view.pointed = centre, style, None
         view.rgb = draw_spot(view.rgb, centre, style)
+
+
+def laser_frames(world, targets, seed: int = 0, frames_per_target: int = 8,
+                 labels: LabelSpace | None = None, config: SynthConfig = SynthConfig(),
+                 randomise: bool = False) -> list[np.ndarray]:
+    """Camera frames of ``world`` while a user dwells the laser on each of ``targets`` in turn.
+
+    For a demo or an experiment on a world built elsewhere (e.g. with the arm): the view is
+    rendered once (the world's own colours and camera unless ``randomise``), then each target
+    gets ``frames_per_target`` frames of a wobbling spot aimed at the centre of its visible
+    mask. A target that is not visible raises PerceptionError naming it.
+    """
+    from intent.errors import PerceptionError
+
+    labels = labels or LabelSpace.from_world_assets()
+    rng = np.random.default_rng([int(seed), 23])
+    with SceneRenderer(world, labels, config) as renderer:
+        if randomise:
+            clean, objects, _ = renderer.render_clean(rng)
+        else:
+            clean, objects, _ = renderer.render_as_built()
+    style = SpotStyle("red", float(np.mean(config.spot_core_px)), 4.5 * config.spot_scale, 0.85, 0.8)
+    frames = []
+    for target in targets:
+        mask = objects == labels.object_index(target)
+        if mask.sum() < config.min_target_px:
+            raise PerceptionError(f"'{target}' is not visible from camera '{config.camera}'")
+        ys, xs = np.nonzero(mask)
+        # The visible pixel nearest the mask's median point: inside even for a ring (a bowl).
+        mx, my = np.median(xs), np.median(ys)
+        k = int(np.argmin((xs - mx) ** 2 + (ys - my) ** 2))
+        for p in wobble_path((xs[k], ys[k]), frames_per_target, rng, sigma=0.8 * config.spot_scale,
+                             jerk_p=0.0):
+            frames.append(add_sensor_noise(draw_spot(clean, tuple(p), style), rng, 2.0))
+    return frames
 
 
 def add_sensor_noise(rgb: np.ndarray, rng: np.random.Generator, sigma: float) -> np.ndarray:
