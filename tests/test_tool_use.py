@@ -8,7 +8,6 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 from intent.errors import RobotError  # noqa: E402
-from robot import eval_config as CFG  # noqa: E402
 from robot import evaluate  # noqa: E402
 from robot import executor as E  # noqa: E402
 from robot import liquid as L  # noqa: E402
@@ -169,27 +168,41 @@ def test_unknown_tool_action_is_an_error():
 
 # --- SPEC §4 multi-object rows, end to end ------------------------------------------------
 
-def _row(key):
-    for objects, task, steps in CFG.TASKS:
-        if f"{'+'.join(objects)}:{task}" == key:
-            return objects, steps
-    raise KeyError(key)
+def step(action, obj, part, target=None):
+    return {"action": action, "object": obj, "part": part,
+            "target": None if target is None else {"object": target[0], "part": target[1]}}
+
+
+# SPEC §4's expected sequences (E3 targets) of the multi-object rows, and single-object
+# rows the arm cannot do alone.
+ROWS = {
+    "knife+table:use": [step("grasp", "knife", "holdingPart"),
+                        step("cutWith", "knife", "cuttingPart", ("table", "supportingPart"))],
+    "bottle+mug:pourOut": [step("grasp", "bottle", "holdingPart"),
+                           step("pourWith", "bottle", "containingPart",
+                                ("mug", "containingPart"))],
+    "bottle+mug:insertIn": [step("grasp", "bottle", "holdingPart"),
+                            step("insertInTo", "bottle", None, ("mug", "containingPart"))],
+    "mug:pourIn": [step("pourWith", "mug", "containingPart")],
+    "mug:pourOut": [step("grasp", "mug", "holdingPart"), step("pourWith", "mug", "containingPart")],
+}
+LIQUID = {"bottle+mug:pourOut": {"bottle": 12}}
 
 
 @pytest.mark.parametrize("key,seed", [("knife+table:use", 0), ("bottle+mug:pourOut", 1),
                                       ("bottle+mug:insertIn", 0)])
 def test_spec_rows_run_end_to_end_through_the_executor(key, seed):
-    objects, steps = _row(key)
-    world, liquids = evaluate._world(objects, seed, CFG.TASK_LIQUID.get(key))
+    objects, steps = tuple(key.split(":")[0].split("+")), ROWS[key]
+    if key in LIQUID:
+        world, liquids = L.build_world(objects, liquid=LIQUID[key], seed=seed)
+    else:
+        world, liquids = W.build_world(objects, seed=seed), {}
     results = E.Executor(world, seed=seed, liquids=liquids).run(steps)
     assert [r["action"] for r in results] == [s["action"] for s in steps]
     assert all(r["success"] for r in results), results
 
 
 def test_rows_the_arm_cannot_do_alone_are_named_with_the_reason():
-    _, pour_in = _row("mug:pourIn")
-    assert "without grasping it" in evaluate._not_alone(pour_in)
-    _, pour_out = _row("mug:pourOut")
-    assert "names no receiving container" in evaluate._not_alone(pour_out)
-    _, use = _row("knife+table:use")
-    assert evaluate._not_alone(use) is None
+    assert "without grasping it" in evaluate._not_alone(ROWS["mug:pourIn"])
+    assert "names no receiving container" in evaluate._not_alone(ROWS["mug:pourOut"])
+    assert evaluate._not_alone(ROWS["knife+table:use"]) is None
