@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from perception.labels import LabelSpace
-from perception.spot import SpotStyle, draw_spot
+from perception.spot import SpotStyle, draw_spot, wobble_path
 
 CAMERA = "user_view"
 

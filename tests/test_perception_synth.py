@@ -72,3 +72,24 @@ def test_spot_on_pointed_object(labels):
             assert v.pointed is not None and v.spot is not None
             x, y = v.spot
             assert labels.object_name(int(v.objects[int(round(y)), int(round(x))])) == v.pointed
+
+
+def test_laser_frames_aim_at_each_target_in_turn(labels):
+    from intent.errors import PerceptionError
+    from robot.world import build_world
+    from perception.synth import SceneRenderer, laser_frames
+
+    config = SynthConfig(height=96, width=120)
+    world = build_world(("table", "mug", "bottle"), seed=2, arm=False)
+    frames = laser_frames(world, ["mug", "table"], seed=1, frames_per_target=3, labels=labels,
+                          config=config)
+    assert len(frames) == 6 and frames[0].shape == (96, 120, 3)
+    with SceneRenderer(world, labels, config) as r:
+        clean, objects, _ = r.render_as_built()
+    # The brightest change from the clean view (the spot) lies on the aimed object.
+    for frame, target in zip(frames[::3], ["mug", "table"]):
+        diff = frame.astype(int).sum(axis=2) - clean.astype(int).sum(axis=2)
+        y, x = np.unravel_index(np.argmax(diff), diff.shape)
+        assert labels.object_name(int(objects[y, x])) == target
+    with pytest.raises(PerceptionError, match="knife"):
+        laser_frames(world, ["knife"], labels=labels, config=config)
