@@ -247,27 +247,30 @@ class ToolUse:
             turn = option[0]
             d = heading(option)
             axis = np.cross([0.0, 0.0, 1.0], d)
+            # The liquid leaves over the lip, the rim point on the side it tips to: that is
+            # the point brought over the target's axis (its place now, before the turn ψ).
+            lip = mouth + s_cav.radius * (turn.T @ d)
             # Start beside the target, upright, high enough that the container's base
-            # clears the rim, mouth set back by the two containers' radii.
+            # clears the rim, lip set back by the two containers' radii.
             back = t_cav.radius + s_cav.radius + 0.05
-            start_mouth = goal - back * d + [0, 0, max(0.0, height_of + 0.02 - POUR_HEIGHT)]
-            poses = [("above the target", *self._tcp_for(mouth, start_mouth, turn))]
+            start = goal - back * d + [0, 0, max(0.0, height_of + 0.02 - POUR_HEIGHT)]
+            poses = [("above the target", *self._tcp_for(lip, start, turn))]
             angles = np.linspace(0, top, 10)[1:]
             for ang in angles:
                 frac = min(1.0, ang / math.radians(80))
-                m_goal = start_mouth + frac * (goal - start_mouth)
+                m_goal = start + frac * (goal - start)
                 poses.append((f"tilt {math.degrees(ang):.0f} deg",
-                              *self._tcp_for(mouth, m_goal, _rot(axis, ang) @ turn)))
+                              *self._tcp_for(lip, m_goal, _rot(axis, ang) @ turn)))
             plan = self._plan_joints(poses, label)
             if isinstance(plan, str):
                 reason = reason or plan
                 continue
-            chosen = (d, axis, plan)
+            chosen = (d, axis, plan, lip)
             break
         if chosen is None:
             return Result("pourWith", False, reason)
-        d, axis, plan = chosen
-        mouth_local = s_rot.T @ (mouth - s_pos)
+        d, axis, plan, lip = chosen
+        mouth_local = s_rot.T @ (lip - s_pos)
         max_tilt = [0.0]
         over = [False]
         t_axis_xy = t_pos[:2]
