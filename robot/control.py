@@ -10,10 +10,15 @@ never disturbs the simulation::
     e  = [p* − p(q);  w · rotvec(R* Rᵀ(q))]          (6-vector, orientation weighted by w)
     Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e                       (J: 6×6 site Jacobian of the TCP)
 
-iterated with a step cap, clamped to the joint limits, and restarted from random
-configurations if the first solve (from the current pose) does not converge. A target is
-*reachable* when some restart converges within tolerance; every motion checks that for all
-its way-points before the arm moves at all.
+iterated with a step cap, clamped to the joint limits, and restarted from seeded random
+configurations if the first solve (from the current pose) does not converge — keeping the
+converged restart nearest the current joints. A target is *reachable* when some attempt
+converges within tolerance; every motion checks that for all its way-points before the arm
+moves at all, and :meth:`Arm.collides` tells whether a solution puts the arm into the world.
+
+The servo times each joint path with a quintic profile under speed and acceleration limits,
+feeds the reference velocity forward, and settles with an anti-wind-up integral correction
+(see :meth:`Arm._follow`).
 """
 from __future__ import annotations
 

@@ -92,6 +92,12 @@ TASKS = (
                                            ("mug", "containingPart"))]),
 )
 
+# The rows robot-eval runs as whole tasks. It takes their sequences from the rule base (the
+# engine's fusion instances), so that it executes exactly what the reasoning proposes; the
+# sequences written in TASKS are SPEC §4's expected ones, and a test checks that the rule
+# base still gives them.
+TASK_ROWS = tuple((objects, task) for objects, task, _ in TASKS)
+
 # Tool-use primitives (issue 8): (tool, the part it acts with, target (object, part) or None
 # for the robot's free place on the table, drops of liquid {container: n} built into the
 # world). Each trial grasps the tool by its holdingPart first.

@@ -7,6 +7,11 @@ per-pair counts, so a grasp's rate is also shown per part grasped. ``placeOn`` n
 object in the hand first: a trial whose set-up grasp fails is counted under
 ``setup_failures`` and not as a placeOn trial.
 
+Task rows (which (objects, task) pairs: :mod:`robot.eval_config`) run the action sequence
+the rule base's fusion rule gives them (``intent.engine``), so robot-eval executes what the
+reasoning proposes; a row whose sequence needs a primitive that does not exist yet is
+listed under ``skipped_tasks`` with the reason.
+
 The real-time factor is simulated time over wall-clock time of everything the controller
 did (planning, IK, physics), world building excluded.
 """
@@ -120,11 +125,15 @@ class Evaluation:
         return tally.as_dict()
 
     # --- tasks -----------------------------------------------------------------------------
-    def tasks(self, trials: int) -> tuple[dict, dict]:
-        """({task key: tally}, {task key: why it was not run}) for the SPEC §4 rows."""
+    def tasks(self, trials: int, logic=None) -> tuple[dict, dict]:
+        """({task key: tally}, {task key: why it was not run}) for the SPEC §4 rows, each
+        run as the sequence the rule base's fusion rule gives it."""
         done, skipped = {}, {}
-        for objects, task, steps in CFG.TASKS:
+        for objects, task, steps in sequences(CFG.TASK_ROWS, logic):
             key = f"{'+'.join(objects)}:{task}"
+            if steps is None:
+                skipped[key] = "the rule base has no fusion rule for it"
+                continue
             missing = sorted({s["action"] for s in steps} - set(E.IMPLEMENTED))
             if missing:
                 skipped[key] = f"needs {', '.join(missing)} (not implemented)"
@@ -149,12 +158,38 @@ class Evaluation:
                 self.progress(f"{key} {i + 1}/{trials}")
             d = tally.as_dict()
             d.pop("by_target")
+            d["steps"] = steps
             done[key] = d
         return done, skipped
 
     @property
     def realtime_factor(self) -> float:
         return self.sim_time / self.wall_time if self.wall_time > 0 else float("nan")
+
+
+def sequences(rows, logic=None):
+    """``[(objects, task, steps | None)]``: each row's action sequence from the rule base's
+    fusion instances for that object group (SPEC §8 step dicts), None if it has none."""
+    from intent.engine import Engine
+    from intent.rulebase import RuleBase
+    from intent.scene import Scene
+
+    rulebase = RuleBase.load(logic)
+    engine = Engine(rulebase)
+    out = []
+    for objects, task in rows:
+        scene = Scene.from_dict({"objects": [{"name": o, "confidence": 1.0} for o in objects]},
+                                rulebase)
+        instance = next((fi for fi in engine.fusion_instances(scene) if fi.task == task), None)
+        steps = None if instance is None else [_step_dict(s) for s in instance.steps]
+        out.append((tuple(objects), task, steps))
+    return out
+
+
+def _step_dict(step) -> dict:
+    target = step.target
+    return {"action": step.action, "object": step.object, "part": step.part,
+            "target": None if target is None else {"object": target[0], "part": target[1]}}
 
 
 def _places_before_grasping(steps) -> bool:
@@ -187,13 +222,14 @@ def _not_alone(steps) -> str | None:
 
 def run(trials: int = 20, seed: int = 0,
         primitives=("grasp", "placeOn", "push", "press") + tuple(T.ToolUse.ACTIONS),
-        tasks: bool = True, progress=None) -> dict:
-    """The ``robot-eval`` report (SPEC §8 shape plus details)."""
+        tasks: bool = True, progress=None, logic=None) -> dict:
+    """The ``robot-eval`` report (SPEC §8 shape plus details); task sequences from the rule
+    base in ``logic`` (None: the stock one)."""
     ev = Evaluation(seed=seed, progress=progress)
     start = time.perf_counter()
     report = {"primitives": {name: ev.primitive(name, trials) for name in primitives}}
     if tasks:
-        report["tasks"], report["skipped_tasks"] = ev.tasks(trials)
+        report["tasks"], report["skipped_tasks"] = ev.tasks(trials, logic)
     else:
         report["tasks"], report["skipped_tasks"] = {}, {}
     report["realtime_factor"] = ev.realtime_factor

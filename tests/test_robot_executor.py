@@ -75,3 +75,30 @@ def test_robot_eval_cli_json(capsys):
     assert out["primitives"]["push"]["trials"] == 1
     code = cli.main(["robot-eval", "--trials", "0"])
     assert code == 2 and "--trials 0" in capsys.readouterr().err
+
+
+def test_task_rows_run_the_rule_base_sequences_and_skip_missing_primitives(monkeypatch):
+    from robot import eval_config
+
+    monkeypatch.setattr(eval_config, "TASK_ROWS", ((("remote",), "press"),
+                                                   (("chair",), "place")))
+    monkeypatch.setattr(E, "IMPLEMENTED", tuple(a for a in E.IMPLEMENTED if a != "press"))
+    done, skipped = evaluate.Evaluation(seed=0).tasks(trials=1)
+    assert done == {}
+    assert skipped["remote:press"] == "needs press (not implemented)"
+    assert "already in the hand" in skipped["chair:place"]
+    monkeypatch.undo()
+    monkeypatch.setattr(eval_config, "TASK_ROWS", ((("remote",), "press"),))
+    done, _ = evaluate.Evaluation(seed=0).tasks(trials=1)
+    assert done["remote:press"]["steps"] == [
+        {"action": "press", "object": "remote", "part": "buttonPart", "target": None}]
+    assert done["remote:press"]["trials"] == 1
+
+
+def test_the_rule_base_gives_the_spec_sequences_robot_eval_runs():
+    from robot import eval_config
+
+    got = {(objects, task): steps for objects, task, steps
+           in evaluate.sequences(eval_config.TASK_ROWS)}
+    for objects, task, expected in eval_config.TASKS:
+        assert got[(objects, task)] == expected, (objects, task)

@@ -39,7 +39,7 @@ def run(args) -> int:
                                                          end="\r", flush=True))
     report = evaluate.run(trials=args.trials, seed=args.seed,
                           primitives=tuple(args.primitive or PRIMITIVES),
-                          tasks=not args.no_tasks, progress=progress)
+                          tasks=not args.no_tasks, progress=progress, logic=args.logic)
     if args.json:
         print(json.dumps(report, indent=1))
         return 0
