@@ -220,8 +220,11 @@ def _not_alone(steps) -> str | None:
     return None
 
 
-def run(trials: int = 20, seed: int = 0,
-        primitives=("grasp", "placeOn", "push", "press") + tuple(T.ToolUse.ACTIONS),
+# Every primitive robot-eval can measure, in report order.
+PRIMITIVES = ("grasp", "placeOn", "push", "press") + tuple(T.ToolUse.ACTIONS)
+
+
+def run(trials: int = 20, seed: int = 0, primitives=PRIMITIVES,
         tasks: bool = True, progress=None, logic=None) -> dict:
     """The ``robot-eval`` report (SPEC §8 shape plus details); task sequences from the rule
     base in ``logic`` (None: the stock one)."""
