@@ -1,216 +1,528 @@
-"""The project's main job on embedded defaults — for now its reasoning part only.
+"""The project's main job, end to end: from a laser point to a finished task (SPEC §1, §8).
 
 ``intent demo`` (and ``make demo``) runs, with no argument and in a few seconds:
 
-1. **scene** — the SPEC §8 example scene: the user's laser is on a knife, detected with
-   confidence 0.97, its holding part at 0.93 and its cutting part at 0.88. (Until the
-   perception issue extends the demo, the scene is this embedded one rather than a
-   rendered and recognised image.)
-2. **proposals** — the fused ranking (E3) of a user nobody knows yet: every candidate
-   action sequence with its belief interval [Bel, Pl] and confidence μ.
-3. **a simulated user session** — simulated subject 1 (``intent.experiments.subjects``)
-   lives ``steps`` time-steps with the knife: each time it intends a task drawn from its
-   habits, the system proposes in ranked order, the user refuses until the right one comes
-   up, and its yes teaches the habit learner (``Reasoner.feedback``, Eq. 2).
-4. **confirmation** — the user's most habitual task as its last intention; the system's
-   proposals after learning, the one the user accepts, and how many proposals that took.
-5. **figures** — the intervals before and after learning, the learned habits and the
-   proposals per time-step, written to ``--out``.
+1. **world** — the MuJoCo work table with the Jaco and a few objects (``robot.world``, with
+   liquid drops in the container a pour would empty: ``robot.liquid``), seeded placements;
+2. **laser** — the seated user dwells the laser on one object, or on two one after the
+   other; the camera frames of the user's view are rendered offscreen with the spot drawn
+   (``perception.synth.laser_frames``);
+3. **perception** — the shipped networks find the spot, the object under it and its parts,
+   and the dwell selector gives the objects in attention order: the SPEC §8 scene JSON
+   (``perception.pipeline.Perceiver``). Nothing is read from the simulator's labels here;
+4. **proposals** — the fused ranking (OT + OA + D-S, ``intent.Reasoner``) of that scene;
+5. **confirmation** — a simulated user answers y/n per proposal, accepting the one of the
+   task it wants for the objects it pointed at and refusing the others (or a person at the
+   terminal does, ``--interactive``, through ``intent.session``); the yes teaches the
+   habit learner;
+6. **execution** — the accepted sequence runs step by step on the simulated Jaco
+   (``robot.executor``), every step with its success check read from the simulation;
+7. **record** — frames (the laser dwell frames, the scene after each step), an image strip,
+   a short GIF of the arm, and ``summary.json``.
 
-``execution`` is empty and ``success`` says only that the reasoning part worked (the
-accepted sequence was found among the proposals): the robot issue adds the Jaco executing
-the accepted sequence in MuJoCo, and perception the rendered scene, to this same summary.
+``success`` is true only when every link held: perception selected exactly the objects the
+user pointed at, in order; a proposal was accepted (for the simulated user: the one of its
+intended task); and every executed step passed its check. Nothing is faked: a wrong
+object, a refused list or a failed primitive leaves ``success`` false and ``failure`` says
+where the chain broke.
+
+The default scenario — the issue's own example: the user points at the bottle and then the
+mug and wants to pour from one into the other — is a configuration (``SCENARIOS``), the one
+place in the demo that names objects and tasks; everything else comes from the rule base
+and the robot world. Its seed is chosen so that the whole chain succeeds; other seeds and
+scenarios are offered by ``--seed``, ``--objects``, ``--others`` and ``--intent``.
 """
 from __future__ import annotations
 
 import json
-import random
-from dataclasses import dataclass
+import sys
+import time
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Callable, TextIO
 
-#: The embedded scene: SPEC §8's example (objects in attention order, part confidences).
-DEFAULT_SCENE = {"objects": [{"name": "knife", "confidence": 0.97,
-                              "parts": {"holdingPart": 0.93, "cuttingPart": 0.88}}]}
-DEFAULT_STEPS = 30
-DEFAULT_SUBJECT = 0          # index into intent.experiments.subjects.SUBJECTS
+from intent.errors import IntentError
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """What the demo stages: the table, what the user points at and what the user wants."""
+
+    attend: tuple[str, ...]            # pointed at, in this order (one object or two)
+    intent: str                        # the simulated user's wish for them
+    others: tuple[str, ...] = ()       # also on the table, never pointed at (distractors)
+    seed: int = 0                      # world placements, laser wobble, tie-breaks
+    liquid: tuple[tuple[str, int], ...] = ()   # (container, drops) filled before the start
+
+
+# --- configuration: the scenarios the demo offers (the only place here naming objects) -----
+# bottle+mug pourOut: the issue's example. Seed 1 because on the robot's seed 0 the pour's
+# pose above the mug is out of reach (reported as such by `intent demo --seed 0`); over seeds
+# 0–11 the pour sequence succeeded 9 times (docs/demo.md).
+SCENARIOS = {
+    "pour": Scenario(attend=("bottle", "mug"), intent="pourOut", others=("remote", "knife"),
+                     seed=1, liquid=(("bottle", 12),)),
+}
+DEFAULT_SCENARIO = "pour"
+DEFAULT_DROPS = 12          # liquid drops for a pour of another scenario (robot.eval_config)
+CAMERA = "user_view"        # the frames perception sees: the seated user's eyes
+# The arm at work is filmed by a bystander's free camera (lookat, distance, azimuth,
+# elevation): from the user's view the arm hides the objects and leaves the picture.
+EXEC_CAMERA = ((0.40, 0.0, 0.86), 1.2, 240.0, -24.0)
+FRAMES_PER_TARGET = 8       # laser frames per pointed object (dwell needs 5, at 10 fps)
+VIDEO_EVERY_S = 0.4         # simulated seconds between GIF frames
+VIDEO_SIZE = (216, 288)     # GIF frame height, width
+STEP_IMAGE_SIZE = (360, 480)
 
 
 @dataclass
 class DemoConfig:
-    scene: dict | None = None        # None: DEFAULT_SCENE
-    steps: int = DEFAULT_STEPS
-    subject: int = DEFAULT_SUBJECT
-    seed: int = 0
-    logic: str | None = None
+    """One demo run. ``None`` fields take the default scenario's value."""
+
+    attend: tuple[str, ...] | None = None
+    intent: str | None = None
+    others: tuple[str, ...] | None = None
+    seed: int | None = None
+    interactive: bool = False
+    answers: TextIO | None = None          # --interactive: where the y/n lines come from
+    say: Callable[[str], None] = print     # --interactive: where the prompts go
+    frames_per_target: int = FRAMES_PER_TARGET
+    weights: str | Path | None = None      # perception weights folder (None: the shipped ones)
+    logic: str | Path | None = None
     out: Path | None = None
+    video: bool = True
+    threads: int = 1                       # torch threads for perception (the machine is shared)
 
 
-def user_habits(scene, reasoner, subject_index: int) -> tuple[dict, str]:
-    """The simulated user's task distribution for the scene's focus group.
+def scenario_of(config: DemoConfig) -> Scenario:
+    """The scenario ``config`` asks for: the default one with the given fields replaced.
 
-    The subject's documented distribution when it has one for this group; otherwise every
-    task the rule base derives for the group, equally likely.
+    When the objects or the wish differ from the default, the liquid is the robot
+    configuration's for that task row (``robot.eval_config.TASK_LIQUID``), if any.
     """
-    from intent.experiments import subjects
-    group = tuple(scene.group)
-    subject = subjects.SUBJECTS[subject_index]
-    tasks = reasoner.priors(scene)
-    if group in subject.distributions:
-        dist = {t: p for t, p in subject.distribution(group).items() if t in tasks}
-        total = sum(dist.values())
-        if total > 0:
-            return {t: p / total for t, p in dist.items()}, subject.name
-    return {t: 1.0 / len(tasks) for t in tasks}, "uniform"
+    base = SCENARIOS[DEFAULT_SCENARIO]
+    scenario = replace(
+        base,
+        attend=tuple(config.attend) if config.attend is not None else base.attend,
+        intent=config.intent if config.intent is not None else base.intent,
+        others=tuple(config.others) if config.others is not None else base.others,
+        seed=config.seed if config.seed is not None else base.seed)
+    if (scenario.attend, scenario.intent) != (base.attend, base.intent):
+        from robot import eval_config
+        rows = getattr(eval_config, "TASK_LIQUID", {})
+        key = f"{'+'.join(scenario.attend)}:{scenario.intent}"
+        scenario = replace(scenario, liquid=tuple(rows.get(key, {}).items()))
+    if not 1 <= len(scenario.attend) <= 2:
+        raise IntentError(f"--objects {'+'.join(scenario.attend)}: the user points at one "
+                          f"object or two, one after the other")
+    return scenario
 
 
-def _proposals_until(ranked: list[dict], task: str) -> tuple[int, dict | None]:
-    """How many proposals until the candidate of ``task`` comes up, and that candidate."""
-    for k, cand in enumerate(ranked, start=1):
-        if cand["task"] == task:
-            return k, cand
-    return len(ranked), None
+def check_scenario(scenario: Scenario, rulebase) -> None:
+    """Bad names are one-line errors naming the option and what is available."""
+    from robot.world import available_objects
+
+    catalogue = available_objects()
+    names = scenario.attend + scenario.others
+    for option, group in (("--objects", scenario.attend), ("--others", scenario.others)):
+        for name in group:
+            if name not in rulebase.objects:
+                raise IntentError(f"{option} {name}: not an object of the rule base "
+                                  f"(have {', '.join(rulebase.objects)})")
+            if name not in catalogue:
+                raise IntentError(f"{option} {name}: the robot world has no model of it "
+                                  f"(have {', '.join(sorted(catalogue))})")
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise IntentError(f"--objects/--others: {', '.join(repeated)} named twice")
+
+
+# --- the stages ------------------------------------------------------------------------------
+
+def build_world(scenario: Scenario):
+    """(world, liquids): the pointed objects first (their placements do not depend on the
+    distractors, which are placed after them), with the scenario's liquid."""
+    from robot import liquid as L
+
+    objects = scenario.attend + scenario.others
+    return L.build_world(objects, liquid=dict(scenario.liquid), seed=scenario.seed, arm=True)
+
+
+@dataclass
+class Perception:
+    """What perception made of the laser frames."""
+
+    scene: dict                        # SPEC §8 scene JSON, attention order
+    frames: list                       # the RGB frames it saw
+    log: list[dict]                    # per frame: spot, pointed, selected
+    selection_frames: dict[str, int]   # object -> index of the frame that selected it
+    seconds: float                     # Perceiver.observe time over all frames
+
+    @property
+    def fps(self) -> float:
+        return len(self.frames) / self.seconds if self.seconds > 0 else float("nan")
+
+
+def perceive(world, scenario: Scenario, config: DemoConfig, rulebase) -> Perception:
+    """Render the user's laser dwelling on each pointed object and perceive the frames."""
+    from perception import synth
+    from perception.pipeline import Perceiver
+    from perception.predictor import Predictor
+
+    frames = synth.laser_frames(world, list(scenario.attend), seed=scenario.seed,
+                                frames_per_target=config.frames_per_target)
+    perceiver = Perceiver(Predictor(config.weights, threads=config.threads),
+                          allowed_parts=rulebase.default_parts)
+    log, selected_at, seconds = [], {}, 0.0
+    for k, frame in enumerate(frames):
+        start = time.perf_counter()
+        result = perceiver.observe(frame)
+        seconds += time.perf_counter() - start
+        spot = result.reading.spot
+        log.append({"frame": k, "laser": result.reading.status,
+                    "spot": None if spot is None else [round(spot.x, 1), round(spot.y, 1)],
+                    "pointed": result.pointed, "selected": result.selected})
+        if result.selected is not None:
+            selected_at[result.selected] = k
+    return Perception(perceiver.scene(), frames, log, selected_at, seconds)
+
+
+def simulated_answers(candidates: list[dict], attend: tuple[str, ...], intent: str
+                      ) -> tuple[dict | None, list[dict]]:
+    """The simulated user: proposals best first, yes to the one of its wish for the objects
+    it pointed at, no to every other (SPEC §6.2). Returns (accepted, the answers given)."""
+    answers = []
+    for cand in candidates:
+        yes = cand["task"] == intent and tuple(cand["objects"]) == tuple(attend)
+        answers.append({"rank": cand["rank"], "task": cand["task"], "rule": cand["rule"],
+                        "answer": "y" if yes else "n"})
+        if yes:
+            return cand, answers
+    return None, answers
+
+
+class Camera:
+    """Offscreen pictures of a world from a named camera or a free one
+    ``(lookat, distance, azimuth, elevation)``; one renderer, reused."""
+
+    def __init__(self, world, camera=EXEC_CAMERA, size=STEP_IMAGE_SIZE):
+        import mujoco
+        self.world = world
+        self.renderer = mujoco.Renderer(world.model, size[0], size[1])
+        if isinstance(camera, str):
+            self.camera = camera
+        else:
+            self.camera = mujoco.MjvCamera()
+            self.camera.lookat[:] = camera[0]
+            self.camera.distance, self.camera.azimuth, self.camera.elevation = camera[1:]
+
+    def __call__(self):
+        self.renderer.update_scene(self.world.data, camera=self.camera)
+        return self.renderer.render().copy()
+
+    def close(self) -> None:
+        self.renderer.close()
+
+
+class Recorder:
+    """GIF frames of the execution: a step hook of the arm taking a picture every
+    ``every_s`` simulated seconds (it reads the state, never changes it)."""
+
+    def __init__(self, world, camera=EXEC_CAMERA, every_s: float = VIDEO_EVERY_S,
+                 size=VIDEO_SIZE):
+        self.every = max(1, int(round(every_s / world.model.opt.timestep)))
+        self.picture = Camera(world, camera, size)
+        self.frames: list = []
+        self._count = 0
+
+    def __call__(self) -> None:
+        if self._count % self.every == 0:
+            self.frames.append(self.picture())
+        self._count += 1
+
+    def close(self) -> None:
+        self.picture.close()
+
+
+def execute(world, liquids, steps: list[dict], hand_over: bool, seed: int,
+            recorder: Recorder | None = None, snapshot: Callable | None = None
+            ) -> tuple[list[dict], list, float]:
+    """Run ``steps`` on the Jaco one at a time (a picture after each) with the executor's
+    own rules: a step after a failed one is not run. Returns (results, step images, s)."""
+    from robot.executor import Executor
+
+    executor = Executor(world, seed=seed, liquids=liquids)
+    if recorder is not None:
+        executor.arm.step_hooks.append(recorder)
+    results, images, failed_at = [], [], None
+    for i, step in enumerate(steps, start=1):
+        if failed_at is not None:
+            results.append({"action": step["action"], "success": False,
+                            "reason": f"not run: step {failed_at} failed"})
+            continue
+        last = i == len(steps)
+        # The hand-over is the executor's extra entry after the last step of a pass.
+        for result in executor.run([step], hand_over=hand_over and last):
+            results.append(result)
+            if not result["success"] and failed_at is None:
+                failed_at = i
+        if snapshot is not None:
+            images.append(snapshot())
+    return results, images, executor.wall_time
 
 
 def run_demo(config: DemoConfig | None = None) -> dict:
-    """Run the demo; returns the SPEC §8 demo summary (plus the session's details)."""
+    """Run the demo; returns the summary (SPEC §8's keys first, then the details)."""
     from intent.habits import Eq2Learner
     from intent.reasoner import Reasoner
 
     config = config or DemoConfig()
-    reasoner = Reasoner(config.logic, profile=None, seed=config.seed,
+    if config.frames_per_target < 1:
+        raise IntentError(f"--frames {config.frames_per_target}: must be at least 1")
+    started = time.perf_counter()
+    reasoner = Reasoner(config.logic, profile=None, seed=0,
                         learner=Eq2Learner(alpha=0.1, initial="prior"))
-    scene = reasoner.scene(config.scene if config.scene is not None else DEFAULT_SCENE)
-    habits, source = user_habits(scene, reasoner, config.subject)
-    rng = random.Random(f"demo|{config.seed}")
-    tasks, weights = list(habits), [habits[t] for t in habits]
+    rulebase = reasoner.rulebase
+    scenario = scenario_of(config)
+    check_scenario(scenario, rulebase)
+    wanted = reasoner.scene({"objects": [{"name": o} for o in scenario.attend]})
+    tasks = reasoner.priors(wanted)
+    if not config.interactive and scenario.intent not in tasks:
+        raise IntentError(f"--intent {scenario.intent}: not a task of "
+                          f"{'+'.join(scenario.attend)} (have {', '.join(tasks) or 'none'})")
+    timing = {}
 
-    before = reasoner.rank(scene)
-    history = []
-    for step in range(1, config.steps + 1):
-        intended = rng.choices(tasks, weights)[0]
-        ranked = reasoner.rank(scene)
-        proposals, accepted = _proposals_until(ranked, intended)
-        learned = reasoner.feedback(scene, accepted) if accepted is not None else None
-        history.append({"step": step, "intended": intended, "proposals": proposals,
-                        "p": dict(learned["after"]) if learned else {}})
+    t = time.perf_counter()
+    world, liquids = build_world(scenario)
+    timing["world_s"] = time.perf_counter() - t
 
-    # The confirmation shown at the end is the user's most habitual task: the case the
-    # learning is for (every other case was lived, and counted, in the session above).
-    intended = max(tasks, key=lambda t: habits[t])
-    after = reasoner.rank(scene)
-    proposals, accepted = _proposals_until(after, intended)
+    t = time.perf_counter()
+    seen = perceive(world, scenario, config, rulebase)
+    timing["perception_s"] = time.perf_counter() - t
+    detected = tuple(o["name"] for o in seen.scene["objects"])
+    perception_ok = detected == scenario.attend
+
+    failure = None
+    candidates, accepted, answers, learned, unsure = [], None, [], None, None
+    t = time.perf_counter()
+    if not detected:
+        failure = "perception selected no object"
+        scene_dict = seen.scene
+    else:
+        scene = reasoner.scene(seen.scene)
+        scene_dict = scene.to_dict()
+        candidates = reasoner.rank(scene)
+        unsure = reasoner.unsure(candidates)
+        if config.interactive:
+            accepted, answers, learned = _ask_a_person(reasoner, scene, config)
+        else:
+            accepted, answers = simulated_answers(candidates, scenario.attend, scenario.intent)
+            if accepted is not None:
+                learned = reasoner.feedback(scene, accepted)
+        if not perception_ok:
+            failure = (f"perception selected {'+'.join(detected)}, the user pointed at "
+                       f"{'+'.join(scenario.attend)}")
+        if accepted is None and failure is None:
+            failure = "no proposal was accepted"
+    timing["reasoning_s"] = time.perf_counter() - t
+
+    out = Path(config.out) if config.out is not None else None
+    recorder = Recorder(world) if (config.video and out is not None
+                                           and accepted is not None) else None
+    snapshot = Camera(world) if out is not None else None
+    execution, step_images, timing["execution_s"] = [], [], 0.0
+    before = snapshot() if snapshot is not None else None
+    if accepted is not None:
+        from robot.eval_config import HAND_OVER_TASKS
+        try:
+            execution, step_images, timing["execution_s"] = execute(
+                world, liquids, accepted["steps"], accepted["task"] in HAND_OVER_TASKS,
+                scenario.seed, recorder, snapshot)
+        finally:
+            if recorder is not None:
+                recorder.close()
+    if snapshot is not None:
+        snapshot.close()
+        bad = next((r for r in execution if not r["success"]), None)
+        if bad is not None and failure is None:
+            failure = f"{bad['action']} failed: {bad['reason']}"
+    timing["total_s"] = time.perf_counter() - started
+
+    success = (failure is None and perception_ok and accepted is not None
+               and bool(execution) and all(r["success"] for r in execution))
     summary = {
-        "success": accepted is not None,
-        "scene": scene.to_dict(),
-        "candidates": after,
+        "success": success,
+        "scene": scene_dict,
+        "candidates": candidates,
         "accepted": accepted,
-        "execution": [],
+        "execution": execution,
         "images": [],
-        "reasoning_only": True,
-        "intended": intended,
-        "proposals": proposals,
-        "unsure": reasoner.unsure(after),
-        "before_learning": before,
-        "session": {"user": source, "habits": habits, "steps": history},
+        # --- details, beyond SPEC §8 -----------------------------------------------------
+        "failure": failure,
+        "user": {"kind": "person" if config.interactive else "simulated",
+                 "pointed_at": list(scenario.attend),
+                 "intent": None if config.interactive else scenario.intent,
+                 "answers": answers, "proposals": len(answers), "learned": learned},
+        "perception": {"ok": perception_ok, "detected": list(detected),
+                       "frames": len(seen.frames), "fps": round(seen.fps, 1),
+                       "log": seen.log},
+        "unsure": unsure,
+        "world": {"objects": list(world.objects), "seed": scenario.seed,
+                  "liquid": dict(scenario.liquid)},
+        "timing_s": {k: round(v, 3) for k, v in timing.items()},
     }
-    if config.out is not None:
-        out = Path(config.out)
-        out.mkdir(parents=True, exist_ok=True)
-        summary["images"] = [str(p) for p in draw(summary, out)]
+    if out is not None:
+        summary["images"] = [str(p) for p in write_images(
+            summary, seen, before, step_images, recorder, out)]
         (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     return summary
 
 
-def draw(summary: dict, out: Path) -> list[Path]:
-    """Two PNGs: the proposals' intervals before/after learning; the session over time."""
+def _ask_a_person(reasoner, scene, config: DemoConfig):
+    """One round of :func:`intent.session.run_session` with a person's y/n answers."""
+    from intent.session import run_session
+
+    result = run_session(reasoner, scene, config.answers or sys.stdin, config.say, rounds=1)
+    if not result.rounds:
+        return None, [], None
+    round_ = result.rounds[0]
+    answers = [{"proposal": k, "answer": "n"} for k in range(1, round_.proposals + 1)]
+    if round_.accepted is not None and answers:
+        answers[-1]["answer"] = "y"
+    return round_.accepted, answers, round_.learned
+
+
+# --- images ----------------------------------------------------------------------------------
+
+def write_images(summary: dict, seen: Perception, before, step_images: list,
+                 recorder: Recorder | None, out: Path) -> list[Path]:
+    """frames/ (laser dwell frames, the scene before and after each step), the image strip
+    ``demo_strip.png`` and, when recorded, ``demo.gif``."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from intent.experiments.records import format_group
+    frames_dir = out / "frames"
+    frames_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for k, frame in enumerate(seen.frames):
+        path = frames_dir / f"laser_{k:02d}.png"
+        plt.imsave(path, frame)
+        written.append(path)
+    panels = []      # (image, title, spot or None)
+    for name, k in seen.selection_frames.items():
+        entry = seen.log[k]
+        obj = next((o for o in summary["scene"]["objects"] if o["name"] == name), None)
+        conf = f" {obj['confidence']:.2f}" if obj else ""
+        panels.append((seen.frames[k], f"laser dwell → {name}{conf}", entry["spot"]))
+    if before is not None:
+        path = frames_dir / "step_0_start.png"
+        plt.imsave(path, before)
+        written.append(path)
+    for i, (image, result) in enumerate(zip(step_images, summary["execution"]), start=1):
+        path = frames_dir / f"step_{i}_{result['action']}.png"
+        plt.imsave(path, image)
+        written.append(path)
+    # One picture per executed step: the executor's results line up with the steps, plus a
+    # hand-over entry that shares the last step's picture.
+    steps = summary["accepted"]["steps"] if summary["accepted"] else []
+    for i, image in enumerate(step_images):
+        results = summary["execution"][i:i + 1]
+        if i == len(step_images) - 1:
+            results = summary["execution"][i:]
+        label = _step_label(steps[i]) if i < len(steps) else ""
+        verdict = ", ".join(f"{r['action']} {'ok' if r['success'] else 'FAILED'}"
+                            for r in results)
+        panels.append((image, f"{label}\n{verdict}", None))
+    if panels:
+        path = out / "demo_strip.png"
+        _strip(panels, summary, path)
+        written.append(path)
+    if recorder is not None and recorder.frames:
+        path = out / "demo.gif"
+        _gif(recorder.frames, path)
+        written.append(path)
+    return written
 
-    group = format_group(tuple(o["name"] for o in summary["scene"]["objects"]))
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharex=True)
-    for ax, key, title in ((axes[0], "before_learning", "(a) a new user"),
-                           (axes[1], "candidates", f"(b) after {len(summary['session']['steps'])}"
-                                                   " time-steps")):
-        cands = summary[key]
-        labels = [f"{c['rule']} {c['task']}" for c in cands][::-1]
-        bels = [c["bel"] for c in cands][::-1]
-        pls = [c["pl"] for c in cands][::-1]
-        ax.barh(labels, [p - b for b, p in zip(bels, pls)], left=bels, color="#9ecae1",
-                edgecolor="k", lw=0.4)
-        ax.scatter(bels, labels, color="#08519c", zorder=3, s=12)
-        for y, c in enumerate(cands[::-1]):
-            ax.text(1.01, y, f"μ={c['mu']:.2f}", va="center", fontsize=7)
-        ax.set_xlim(0, 1.15)
-        ax.set_title(f"{title}: proposals for {group}, best on top", fontsize=9)
-        ax.set_xlabel("belief interval: bar [Bel, Pl], dot Bel")
-    first = _save(fig, out / "demo_proposals.png")
 
-    steps = summary["session"]["steps"]
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.4))
-    tasks = list(summary["session"]["habits"])
-    for task in tasks:
-        axes[0].plot([s["step"] for s in steps], [s["p"].get(task) for s in steps],
-                     label=f"{task} (true {summary['session']['habits'][task]:.2f})")
-    axes[0].set_title(f"learned p(task) for {group}, user {summary['session']['user']}",
-                      fontsize=9)
-    axes[0].set_xlabel("time-step")
-    axes[0].set_ylim(0, 1)
-    axes[0].legend(fontsize=7)
-    axes[1].bar([s["step"] for s in steps], [s["proposals"] for s in steps], color="#2ca02c")
-    axes[1].set_title("proposals until the user's yes", fontsize=9)
-    axes[1].set_xlabel("time-step")
-    axes[1].set_ylabel("interactions")
-    second = _save(fig, out / "demo_session.png")
-    return [first, second]
-
-
-def _save(fig, path: Path) -> Path:
+def _strip(panels, summary: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
 
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * len(panels), 3.3))
+    axes = [axes] if len(panels) == 1 else list(axes)
+    for ax, (image, title, spot) in zip(axes, panels):
+        ax.imshow(image)
+        if spot is not None:
+            ax.add_patch(plt.Circle(spot, 9, fill=False, color="yellow", lw=1.2))
+        ax.set_title(title, fontsize=8)
+        ax.axis("off")
+    acc = summary["accepted"]
+    if acc is not None:
+        headline = (f"proposal {summary['user']['proposals']} accepted: {acc['task']} "
+                    f"{'+'.join(acc['objects'])}  [Bel {acc['bel']:.2f}, Pl {acc['pl']:.2f}, "
+                    f"μ {acc['mu']:.3f}]")
+    else:
+        headline = "no proposal accepted"
+    headline += f"  —  success: {summary['success']}"
+    if summary["failure"]:
+        headline += f" ({summary['failure'][:90]})"
+    fig.suptitle(headline, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def _gif(frames, path: Path, fps: float = 8.0) -> None:
+    """An animated GIF (Pillow, which matplotlib depends on) at ``fps``: with frames every
+    0.4 simulated seconds, 8 fps plays the arm at about three times its speed."""
+    from PIL import Image
+
+    images = [Image.fromarray(f) for f in frames]
+    images[0].save(path, save_all=True, append_images=images[1:],
+                   duration=int(1000 / fps), loop=0, optimize=True)
+
+
+# --- text ------------------------------------------------------------------------------------
 
 def describe(summary: dict) -> str:
     """The human-readable account of a demo run."""
-    def steps_text(c):
-        return ", ".join(_step_text(s) for s in c["steps"])
-
-    scene = summary["scene"]
-    lines = ["scene: " + "; ".join(
-        f"{o['name']} ({o['confidence']:.2f}: "
-        + ", ".join(f"{p} {c:.2f}" for p, c in o.get("parts", {}).items()) + ")"
-        for o in scene["objects"])]
-    lines.append("proposals for a new user (fused OT + OA + D-S):")
-    lines += [f"  {c['rank']:>2}. [{c['bel']:.3f}, {c['pl']:.3f}] μ={c['mu']:.3f}  "
-              f"{c['task']:<9} {steps_text(c)}" for c in summary["before_learning"]]
-    steps = summary["session"]["steps"]
-    counts = [s["proposals"] for s in steps]
-    half = max(1, len(counts) // 3)
-    lines.append(f"simulated user ({summary['session']['user']}), {len(steps)} time-steps: "
-                 f"mean proposals {sum(counts[:half]) / half:.2f} over the first {half}, "
-                 f"{sum(counts[-half:]) / half:.2f} over the last {half}")
-    lines.append("proposals after learning:")
-    lines += [f"  {c['rank']:>2}. [{c['bel']:.3f}, {c['pl']:.3f}] μ={c['mu']:.3f}  "
-              f"{c['task']:<9} {steps_text(c)}" for c in summary["candidates"]]
+    lines = []
+    user = summary["user"]
+    world = summary["world"]
+    lines.append(f"world: {', '.join(world['objects'])} on the table (seed {world['seed']})"
+                 + (f"; liquid in {', '.join(world['liquid'])}" if world["liquid"] else ""))
+    lines.append(f"the user points the laser at {' then '.join(user['pointed_at'])}")
+    p = summary["perception"]
+    lines.append(f"perception ({p['frames']} frames, {p['fps']} fps): "
+                 + ("; ".join(f"{o['name']} {o['confidence']:.2f} ("
+                              + ", ".join(f"{k} {v:.2f}" for k, v in o.get("parts", {}).items())
+                              + ")" for o in summary["scene"]["objects"]) or "nothing selected")
+                 + ("" if p["ok"] else "  — NOT what the user pointed at"))
+    if summary["candidates"]:
+        lines.append("proposals (fused OT + OA + D-S), best first:")
+        lines += [f"  {c['rank']:>2}. [{c['bel']:.3f}, {c['pl']:.3f}] μ={c['mu']:.3f}  "
+                  f"{c['task']:<9} {', '.join(_step_label(s) for s in c['steps'])}"
+                  for c in summary["candidates"]]
     acc = summary["accepted"]
+    who = "the user" if user["kind"] == "person" else f"the simulated user (wants {user['intent']})"
     if acc is not None:
-        lines.append(f"the user wants to {summary['intended']}: accepted proposal "
-                     f"{summary['proposals']} — {acc['rule']}: {steps_text(acc)}")
+        lines.append(f"{who} accepted proposal {user['proposals']}: {acc['rule']} {acc['task']}")
     else:
-        lines.append(f"the user wants to {summary['intended']}: no proposal matched")
-    lines.append("execution: none yet (reasoning-only demo; the robot part extends it)")
+        lines.append(f"{who} accepted no proposal ({user['proposals']} refused)")
+    for r in summary["execution"]:
+        lines.append(f"  {'ok    ' if r['success'] else 'FAILED'} {r['action']}: {r['reason']}")
     if summary["images"]:
-        lines.append("images: " + ", ".join(summary["images"]))
-    lines.append(f"success (reasoning): {summary['success']}")
+        lines.append(f"images: {len(summary['images'])} files, e.g. "
+                     + ", ".join(i for i in summary["images"] if not i.endswith(".png")
+                                 or i.endswith("demo_strip.png")))
+    t = summary["timing_s"]
+    lines.append("time: " + ", ".join(f"{k[:-2]} {v:.1f} s" for k, v in t.items()))
+    lines.append(f"success: {summary['success']}"
+                 + (f" — {summary['failure']}" if summary["failure"] else ""))
     return "\n".join(lines)
 
 
-def _step_text(step: dict) -> str:
+def _step_label(step: dict) -> str:
     text = step["action"]
     if step.get("part"):
         text += f" {step['part']}({step['object']})"
@@ -221,4 +533,17 @@ def _step_text(step: dict) -> str:
     return text
 
 
-__all__ = ["DEFAULT_SCENE", "DemoConfig", "run_demo", "describe", "draw", "user_habits"]
+#: The keys of SPEC §8's demo summary, in its order (``intent demo --json`` prints these).
+SPEC_KEYS = ("success", "scene", "candidates", "accepted", "execution", "images")
+
+
+def spec_summary(summary: dict) -> dict:
+    """Exactly SPEC §8's shape; ``execution`` entries reduced to action, success, reason."""
+    out = {k: summary[k] for k in SPEC_KEYS}
+    out["execution"] = [{"action": r["action"], "success": r["success"], "reason": r["reason"]}
+                        for r in summary["execution"]]
+    return out
+
+
+__all__ = ["Scenario", "SCENARIOS", "DemoConfig", "run_demo", "describe", "spec_summary",
+           "simulated_answers", "SPEC_KEYS"]

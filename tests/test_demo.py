@@ -1,57 +1,125 @@
-"""The reasoning-only demo (``intent demo``) on a small setting."""
+"""The end-to-end demo (``intent demo``): laser, perception, proposals, the user, the Jaco.
+
+The full chain needs the shipped perception weights; the joining logic (who accepts what,
+how a broken link is reported) is also tested with the perception stage replaced, which
+needs no weights and runs no arm.
+"""
+import io
 import json
 import subprocess
 import sys
 
 import pytest
 
-from intent.demo import DEFAULT_SCENE, DemoConfig, run_demo
+from intent import demo as D
+from perception.predictor import DEFAULT_WEIGHTS
 
 SPEC_DEMO_KEYS = {"success", "scene", "candidates", "accepted", "execution", "images"}
+needs_weights = pytest.mark.skipif(not (DEFAULT_WEIGHTS / "model.json").is_file(),
+                                   reason="no shipped perception weights (intent train-perception)")
 
 
-def test_demo_summary_has_the_spec_shape_and_learns(tmp_path):
-    summary = run_demo(DemoConfig(steps=12, out=tmp_path))
+@needs_weights
+def test_default_demo_runs_the_whole_chain(tmp_path):
+    summary = D.run_demo(D.DemoConfig(frames_per_target=6, out=tmp_path, video=False))
     assert SPEC_DEMO_KEYS <= set(summary)
-    assert summary["execution"] == [] and summary["reasoning_only"] is True
-    assert summary["success"] is True
-    assert summary["scene"]["objects"][0]["name"] == DEFAULT_SCENE["objects"][0]["name"]
-    # the ranked proposals carry their intervals, best first
-    cands = summary["candidates"]
-    assert [c["rank"] for c in cands] == list(range(1, len(cands) + 1))
-    assert all(0.0 <= c["bel"] <= c["pl"] <= 1.0 for c in cands)
-    assert summary["accepted"] in cands
-    assert summary["accepted"]["task"] == summary["intended"]
-    # the session taught the learner: every step recorded, probabilities moved
-    steps = summary["session"]["steps"]
-    assert len(steps) == 12 and all(s["proposals"] >= 1 for s in steps)
-    assert steps[0]["p"] != steps[-1]["p"]
+    scenario = D.SCENARIOS[D.DEFAULT_SCENARIO]
+    # the laser-pointed objects are the scene's objects, in the order they were pointed at
+    assert [o["name"] for o in summary["scene"]["objects"]] == list(scenario.attend)
+    assert all(0.0 <= o["confidence"] <= 1.0 for o in summary["scene"]["objects"])
+    # the simulated user accepted its wish, after refusing every proposal ranked above it
+    acc = summary["accepted"]
+    assert acc is not None and acc["task"] == scenario.intent
+    assert summary["user"]["proposals"] == acc["rank"]
+    assert [a["answer"] for a in summary["user"]["answers"]] == ["n"] * (acc["rank"] - 1) + ["y"]
+    # one result per executed step, in the sequence's order, each with its reason
+    ex = summary["execution"]
+    assert [r["action"] for r in ex][:len(acc["steps"])] == [s["action"] for s in acc["steps"]]
+    assert all(isinstance(r["success"], bool) and r["reason"] for r in ex)
+    assert summary["success"] is True and summary["failure"] is None
+    assert all(r["success"] for r in ex)
     for image in summary["images"]:
-        assert (tmp_path / image.split("/")[-1]).stat().st_size > 1000
+        assert (tmp_path / image.split(str(tmp_path) + "/")[-1]).stat().st_size > 1000
+    assert (tmp_path / "demo_strip.png").is_file()
     assert json.loads((tmp_path / "summary.json").read_text())["success"] is True
 
 
-def test_demo_is_seeded():
-    a = run_demo(DemoConfig(steps=6, seed=4))
-    b = run_demo(DemoConfig(steps=6, seed=4))
-    assert a["session"] == b["session"] and a["candidates"] == b["candidates"]
-
-
-def test_demo_json_on_the_command_line(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "intent", "demo", "--json", "--steps", "3",
-                          "--out", str(tmp_path / "d")], capture_output=True, text=True,
-                         timeout=120)
-    assert out.returncode == 0, out.stderr
+@needs_weights
+def test_demo_json_is_exactly_the_spec_shape(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "intent", "demo", "--json", "--no-video",
+                          "--frames", "6", "--objects", "knife", "--intent", "grasp",
+                          "--others", "mug", "--seed", "0", "--out", str(tmp_path / "d")],
+                         capture_output=True, text=True, timeout=300)
     summary = json.loads(out.stdout)
-    assert SPEC_DEMO_KEYS <= set(summary) and summary["execution"] == []
+    assert set(summary) == SPEC_DEMO_KEYS
+    assert out.returncode == (0 if summary["success"] else 1), out.stderr
+    assert [o["name"] for o in summary["scene"]["objects"]] == ["knife"]
+    for r in summary["execution"]:
+        assert set(r) == {"action", "success", "reason"}
+    if summary["accepted"] is not None:
+        assert summary["accepted"]["task"] == "grasp" and summary["execution"]
 
 
-def test_demo_with_a_bad_scene_is_one_line(tmp_path):
-    bad = tmp_path / "scene.json"
-    bad.write_text('{"objects": [{"name": "spaceship", "confidence": 0.9}]}')
-    out = subprocess.run([sys.executable, "-m", "intent", "demo", "--scene", str(bad),
+def test_the_simulated_user_accepts_only_its_wish_on_what_it_pointed_at():
+    from intent.reasoner import Reasoner
+    ranked = Reasoner().rank({"objects": [{"name": "bottle"}, {"name": "mug"}]})
+    tasks = [c["task"] for c in ranked]
+    wish = tasks[-1]
+    accepted, answers = D.simulated_answers(ranked, ("bottle", "mug"), wish)
+    assert accepted is ranked[-1]
+    assert [a["answer"] for a in answers] == ["n"] * (len(ranked) - 1) + ["y"]
+    # the same wish for objects it did not point at (the other order): refused throughout
+    accepted, answers = D.simulated_answers(ranked, ("mug", "bottle"), wish)
+    assert accepted is None and [a["answer"] for a in answers] == ["n"] * len(ranked)
+
+
+def _perceived(names):
+    """A perception stage that 'saw' ``names`` (the real one needs the weights)."""
+    def perceive(world, scenario, config, rulebase):
+        scene = {"objects": [{"name": n, "confidence": 0.9} for n in names]}
+        return D.Perception(scene, [], [], {}, 0.0)
+    return perceive
+
+
+def test_a_perception_mistake_is_reported_and_nothing_runs(monkeypatch):
+    scenario = D.SCENARIOS[D.DEFAULT_SCENARIO]
+    monkeypatch.setattr(D, "perceive", _perceived(scenario.attend[::-1]))
+    summary = D.run_demo(D.DemoConfig())
+    assert summary["success"] is False and summary["accepted"] is None
+    assert summary["execution"] == [] and summary["perception"]["ok"] is False
+    assert "perception selected" in summary["failure"]
+    assert summary["user"]["proposals"] == len(summary["candidates"]) > 0
+
+
+def test_nothing_selected_is_a_failure_not_an_error(monkeypatch):
+    monkeypatch.setattr(D, "perceive", _perceived(()))
+    summary = D.run_demo(D.DemoConfig())
+    assert summary["success"] is False and summary["candidates"] == []
+    assert summary["failure"] == "perception selected no object"
+
+
+def test_interactive_refusals_are_counted(monkeypatch):
+    scenario = D.SCENARIOS[D.DEFAULT_SCENARIO]
+    monkeypatch.setattr(D, "perceive", _perceived(scenario.attend))
+    said = []
+    summary = D.run_demo(D.DemoConfig(interactive=True, answers=io.StringIO("n\n" * 20),
+                                      say=said.append))
+    n = len(summary["candidates"])
+    assert n > 0 and summary["user"]["proposals"] == n and summary["accepted"] is None
+    assert summary["success"] is False and summary["execution"] == []
+    assert sum("accept? [y/n]" in line for line in said) == n
+
+
+@pytest.mark.parametrize("args, named", [
+    (["--objects", "spaceship"], "spaceship"),
+    (["--objects", "bottle+mug", "--intent", "fly"], "fly"),
+    (["--objects", "bottle+mug", "--others", "mug"], "mug"),
+    (["--objects", "knife+table+mug"], "knife+table+mug"),
+])
+def test_bad_options_are_one_line_errors(tmp_path, args, named):
+    out = subprocess.run([sys.executable, "-m", "intent", "demo", *args,
                           "--out", str(tmp_path / "d")], capture_output=True, text=True,
                          timeout=120)
-    assert out.returncode == 2
+    assert out.returncode == 2, out.stdout
     assert out.stderr.startswith("intent: error:") and out.stderr.count("\n") == 1
-    assert "spaceship" in out.stderr
+    assert named in out.stderr

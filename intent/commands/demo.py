@@ -1,45 +1,60 @@
-"""``intent demo``: the main job on embedded defaults (reasoning part for now)."""
+"""``intent demo``: the main job end to end — laser, perception, proposals, yes/no, the Jaco."""
 from __future__ import annotations
 
 import argparse
 import json
 
-HELP = "run the main job on embedded defaults (scene, proposals, simulated user, figures)"
+HELP = ("the main job end to end: a rendered scene, the laser-pointed objects perceived, "
+        "proposals, the user's yes, the Jaco executing it")
+
+
+def _names(text: str) -> tuple[str, ...]:
+    """``bottle+mug`` -> ("bottle", "mug"); ``none`` or empty -> ()."""
+    if text.strip().lower() in ("", "none"):
+        return ()
+    return tuple(n.strip() for n in text.split("+") if n.strip())
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", metavar="DIR", default="demo_out",
-                        help="folder for the images and summary.json (default: %(default)s)")
-    parser.add_argument("--scene", metavar="JSON", default=None,
-                        help="a scene file instead of the embedded knife scene")
-    parser.add_argument("--steps", type=int, default=30,
-                        help="time-steps of the simulated user session (default: 30)")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the simulated user")
+                        help="folder for the frames, image strip, GIF and summary.json "
+                             "(default: %(default)s)")
+    parser.add_argument("--interactive", action="store_true",
+                        help="a person answers y/n per proposal on stdin instead of the "
+                             "simulated user")
+    parser.add_argument("--objects", metavar="A[+B]", type=_names, default=None,
+                        help="what the user points at, in order (default: the pour scenario's "
+                             "bottle+mug)")
+    parser.add_argument("--others", metavar="A+B", type=_names, default=None,
+                        help="other objects on the table, never pointed at ('none' for none)")
+    parser.add_argument("--intent", metavar="TASK", default=None,
+                        help="the simulated user's wish for the pointed objects "
+                             "(default: the scenario's, pourOut)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="world placements and laser wobble (default: the scenario's)")
+    parser.add_argument("--frames", type=int, default=None, metavar="N",
+                        help="laser frames per pointed object (default: 8; the dwell needs 5)")
+    parser.add_argument("--weights", metavar="DIR", default=None,
+                        help="perception weights folder (default: the shipped ones)")
+    parser.add_argument("--no-video", action="store_true", help="do not write demo.gif")
 
 
 def run(args) -> int:
+    import sys
     from pathlib import Path
 
-    from intent.demo import DemoConfig, describe, run_demo
-    from intent.errors import IntentError
+    from intent.demo import FRAMES_PER_TARGET, DemoConfig, describe, run_demo, spec_summary
 
-    if args.steps < 0:
-        raise IntentError(f"--steps {args.steps}: must be at least 0")
-    scene = None
-    if args.scene is not None:
-        path = Path(args.scene)
-        try:
-            scene = json.loads(path.read_text())
-        except FileNotFoundError:
-            from intent.errors import SceneError
-            raise SceneError(f"{path}: no such scene file") from None
-        except (OSError, ValueError) as exc:
-            from intent.errors import SceneError
-            raise SceneError(f"{path}: not a JSON scene ({exc})") from None
-    summary = run_demo(DemoConfig(scene=scene, steps=args.steps, seed=args.seed,
-                                  logic=args.logic, out=Path(args.out) if args.out else None))
+    # Under --json stdout carries the JSON only: an interactive person's prompts go to stderr.
+    say = (lambda line: print(line, file=sys.stderr)) if args.json else print
+    config = DemoConfig(attend=args.objects, intent=args.intent, others=args.others,
+                        seed=args.seed, interactive=args.interactive, say=say,
+                        frames_per_target=FRAMES_PER_TARGET if args.frames is None else args.frames,
+                        weights=args.weights, logic=args.logic,
+                        out=Path(args.out) if args.out else None, video=not args.no_video)
+    summary = run_demo(config)
     if args.json:
-        print(json.dumps(summary, indent=1))
+        print(json.dumps(spec_summary(summary), indent=1))
     else:
         print(describe(summary))
     return 0 if summary["success"] else 1
