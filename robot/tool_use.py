@@ -242,18 +242,23 @@ class ToolUse:
         options.sort(key=lambda o: (o[1], -float(heading(o)[:2] @ toward_base)))
         reason, chosen = None, None
         height_of = float(mouth[2] - s_pos[2])     # mouth above the object's base
-        attempts = [(top, o) for top in POUR_TILTS for o in options]
-        for top, option in attempts:
+        # Start heights of the lip: high enough that the container's base clears the
+        # target's rim, or (beside the target, horizontally clear of it) only the table.
+        table_z = self.world.table_top_z
+        lifts = [max(0.0, height_of + 0.02 - POUR_HEIGHT),
+                 max(0.0, table_z + height_of + 0.03 - goal[2])]
+        attempts = [(top, o, lift) for top in POUR_TILTS for o in options
+                    for lift in dict.fromkeys(lifts)]
+        for top, option, lift in attempts:
             turn = option[0]
             d = heading(option)
             axis = np.cross([0.0, 0.0, 1.0], d)
             # The liquid leaves over the lip, the rim point on the side it tips to: that is
             # the point brought over the target's axis (its place now, before the turn ψ).
             lip = mouth + s_cav.radius * (turn.T @ d)
-            # Start beside the target, upright, high enough that the container's base
-            # clears the rim, lip set back by the two containers' radii.
+            # Start beside the target, upright, lip set back by the two containers' radii.
             back = t_cav.radius + s_cav.radius + 0.05
-            start = goal - back * d + [0, 0, max(0.0, height_of + 0.02 - POUR_HEIGHT)]
+            start = goal - back * d + [0, 0, lift]
             poses = [("above the target", *self._tcp_for(lip, start, turn))]
             angles = np.linspace(0, top, 10)[1:]
             for ang in angles:
@@ -286,7 +291,9 @@ class ToolUse:
                     over[0] = True
         self.arm.step_hooks.append(watch)
         try:
-            motion = self.arm.move_joints(plan[0])
+            # Carried gently: frictionless drops slosh out of an open container at the arm's
+            # full joint speed.
+            motion = self.arm.move_joints(plan[0], speed_scale=0.5)
             if motion.ok:
                 # One continuous tilt: a friction grip creeps under a held load, so the
                 # turn does not stop at every way-point.
@@ -420,10 +427,17 @@ class ToolUse:
         self.arm.step_hooks.append(hook)
         try:
             here = start
-            for leg in legs:
+            flip = 1.0
+            for k, leg in enumerate(legs):
                 before = len(close())
-                goal = here + np.asarray(leg, float)
+                goal = here + flip * np.asarray(leg, float)
                 motion = self.arm.move_line(goal, rot, speed=speed, what="stroke")
+                if not motion.ok and k == 0:
+                    # The arm cannot draw that way from here: stroke the other way (all
+                    # legs mirrored, the same strokes).
+                    flip = -1.0
+                    goal = here + flip * np.asarray(leg, float)
+                    motion = self.arm.move_line(goal, rot, speed=speed, what="stroke")
                 if not motion.ok:
                     reason = motion.reason
                     break
