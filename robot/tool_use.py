@@ -45,6 +45,9 @@ POUR_ANGLE = math.radians(95)     # past horizontal: a narrow-necked bottle empt
 # The tilts the pour goes to, deepest first (the Jaco's wrist does not reach every one at
 # every place on the table).
 POUR_TILTS = tuple(math.radians(a) for a in (120, 110, 102))
+# An open container (a mug) empties just past horizontal; tilting it further only loads the
+# grip (it creeps), so its pour stops shallower.
+POUR_TILTS_OPEN = tuple(math.radians(a) for a in (108, 102))
 POUR_FRACTION = 0.6
 POUR_HEIGHT = 0.09                # m from the mouth down to the target's rim
 POUR_HOLD = 4.0                   # s at most at full tilt, until the drops have run out
@@ -247,7 +250,8 @@ class ToolUse:
         table_z = self.world.table_top_z
         lifts = [max(0.0, height_of + 0.02 - POUR_HEIGHT),
                  max(0.0, table_z + height_of + 0.03 - goal[2])]
-        attempts = [(top, o, lift) for top in POUR_TILTS for o in options
+        tilts = POUR_TILTS if s_cav.solid else POUR_TILTS_OPEN
+        attempts = [(top, o, lift) for top in tilts for o in options
                     for lift in dict.fromkeys(lifts)]
         for top, option, lift in attempts:
             turn = option[0]
