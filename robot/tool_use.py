@@ -141,14 +141,18 @@ class ToolUse:
         rel = np.asarray(point_now, float) - p0
         return np.asarray(point_goal, float) - rotation @ rel, rotation @ r0
 
-    def _plan_joints(self, poses, label: str):
-        """IK for a chain of TCP poses, each started from the previous solution (a smooth
-        path); the first unreachable pose as a reason string, else the joint list."""
+    def _plan_joints(self, poses, label: str, jump: float = 0.6):
+        """IK for a chain of TCP poses: the first from anywhere (a free move there), each
+        next one started from the previous solution and at most ``jump`` rad away in every
+        joint (a smooth path, no branch flip mid-motion); the first pose that fails as a
+        reason string, else the joint list."""
         qs, q = [], self.arm.q
-        for name, pos, rot in poses:
+        for i, (name, pos, rot) in enumerate(poses):
             nxt = self.arm.solve_ik(pos, rot, q_start=q, restarts=0)
-            if nxt is None or np.max(np.abs(nxt - q)) > 1.2:
+            if i == 0 and (nxt is None or np.max(np.abs(nxt - q)) > 1.2):
                 nxt = self.arm.solve_ik(pos, rot, q_start=q)
+            elif i > 0 and nxt is not None and np.max(np.abs(nxt - q)) > jump:
+                nxt = None
             if nxt is None:
                 return (f"{label}: {name} unreachable at "
                         f"({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f})")
