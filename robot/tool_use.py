@@ -5,8 +5,9 @@ Each acts with the object the hand already holds (the sequence's ``grasp`` step 
 or something else, checks every pose for reachability before the arm moves, and judges its
 success from the simulation state only (SPEC §10):
 
-* ``pourWith`` — the held container tilts past ``POUR_ANGLE`` with its mouth over the
-  target's containing part, and ≥ ``POUR_FRACTION`` of its drops (:mod:`robot.liquid`) end
+* ``pourWith`` — the held container tilts past ``POUR_ANGLE`` with its lip (the rim point
+  the liquid leaves over) over the target's containing part (inside the part's footprint
+  about the target's axis), and ≥ ``POUR_FRACTION`` of its drops (:mod:`robot.liquid`) end
   inside the target's cavity; without drops, the tilt over the mouth is all that is checked
   and the reason says so;
 * ``cutWith`` — the cutting part touches the target's surface and strokes
@@ -216,6 +217,9 @@ class ToolUse:
         t_rot = self.data.xmat[t_body].reshape(3, 3)
         rim_z = float((t_pos + t_rot @ [0, 0, t_cav.rim])[2])
         goal = np.array([t_pos[0], t_pos[1], rim_z + POUR_HEIGHT])
+        # "Over the target's containing part": within the part's footprint about its axis.
+        t_pts = self._points(self.world.part_geoms(tobj, tpart))
+        footprint = float(np.max(np.hypot(*(t_pts[:, :2] - t_pos[:2]).T)))
         s_body = self.world.object_body(obj)
         s_pos = self.data.xpos[s_body].copy()
         s_rot = self.data.xmat[s_body].reshape(3, 3).copy()
@@ -295,7 +299,7 @@ class ToolUse:
                 max_tilt[0] = tilt
             if tilt >= POUR_ANGLE:
                 m = self.data.xpos[s_body] + r @ mouth_local
-                if np.hypot(*(m[:2] - t_axis_xy)) < t_cav.radius:
+                if np.hypot(*(m[:2] - t_axis_xy)) < footprint:
                     over[0] = True
         self.arm.step_hooks.append(watch)
         try:
