@@ -13,8 +13,8 @@ success from the simulation state only (SPEC §10):
 * ``cutWith`` — the cutting part touches the target's surface and strokes
   ≥ ``CUT_STROKE`` along it while touching (the longest stroke in continuous contact);
 * ``poundWith`` — the pounding part hits the target at a closing speed
-  ≥ ``IMPACT_SPEED`` (the part's velocity along the contact normal at first touch), on
-  every one of ``BLOWS`` blows;
+  ≥ ``IMPACT_SPEED`` (the part's downward speed in the step before its first touch: the
+  targets are tops), on every one of ``BLOWS`` blows;
 * ``brushWith`` — the brushing part is in contact with the target over ≥ ``BRUSH_STROKES``
   strokes, each sweeping ≥ ``BRUSH_LENGTH`` while touching;
 * ``scoopWith`` — the scooping part goes below the target container's rim, inside its
