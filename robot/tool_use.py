@@ -142,7 +142,7 @@ class ToolUse:
         rel = np.asarray(point_now, float) - p0
         return np.asarray(point_goal, float) - rotation @ rel, rotation @ r0
 
-    def _plan_joints(self, poses, label: str, jump: float = 0.6):
+    def _plan_joints(self, poses, label: str, jump: float = 1.2):
         """IK for a chain of TCP poses: the first from anywhere (a free move there), each
         next one started from the previous solution and at most ``jump`` rad away in every
         joint (a smooth path, no branch flip mid-motion); the first pose that fails as a
