@@ -56,12 +56,13 @@ class Scenario:
 
 
 # --- configuration: the scenarios the demo offers (the only place here naming objects) -----
-# bottle+mug pourOut: the example. Seed 1 because on the robot's seed 0 the pour's
-# pose above the mug is out of reach (reported as such by `intent demo --seed 0`); over seeds
-# 0–11 the pour sequence succeeded 9 times (docs/demo.md).
+# bottle+mug pourOut: the example. Seed 6 is one on which every link holds with the
+# shipped weights: on other seeds the perception misses the bottle or takes the mug for a cup,
+# or the pose above the mug is out of the arm's reach; `intent demo --seed S` reports which
+# (the rates over seeds are measured in docs/demo.md).
 SCENARIOS = {
     "pour": Scenario(attend=("bottle", "mug"), intent="pourOut", others=("remote", "knife"),
-                     seed=1, liquid=(("bottle", 12),)),
+                     seed=6, liquid=(("bottle", 12),)),
 }
 DEFAULT_SCENARIO = "pour"
 DEFAULT_DROPS = 12          # liquid drops for a pour of another scenario (robot.eval_config)

@@ -21,7 +21,7 @@ needs_weights = pytest.mark.skipif(not (DEFAULT_WEIGHTS / "model.json").is_file(
 
 @needs_weights
 def test_default_demo_runs_the_whole_chain(tmp_path):
-    summary = D.run_demo(D.DemoConfig(frames_per_target=6, out=tmp_path, video=False))
+    summary = D.run_demo(D.DemoConfig(out=tmp_path, video=False))
     assert SPEC_DEMO_KEYS <= set(summary)
     scenario = D.SCENARIOS[D.DEFAULT_SCENARIO]
     # the laser-pointed objects are the scene's objects, in the order they were pointed at
@@ -47,17 +47,15 @@ def test_default_demo_runs_the_whole_chain(tmp_path):
 @needs_weights
 def test_demo_json_is_exactly_the_spec_shape(tmp_path):
     out = subprocess.run([sys.executable, "-m", "intent", "demo", "--json", "--no-video",
-                          "--frames", "6", "--objects", "knife", "--intent", "grasp",
-                          "--others", "mug", "--seed", "0", "--out", str(tmp_path / "d")],
+                          "--out", str(tmp_path / "d")],
                          capture_output=True, text=True, timeout=300)
     summary = json.loads(out.stdout)
     assert set(summary) == SPEC_DEMO_KEYS
     assert out.returncode == (0 if summary["success"] else 1), out.stderr
-    assert [o["name"] for o in summary["scene"]["objects"]] == ["knife"]
+    assert summary["execution"] and summary["accepted"] is not None
     for r in summary["execution"]:
         assert set(r) == {"action", "success", "reason"}
-    if summary["accepted"] is not None:
-        assert summary["accepted"]["task"] == "grasp" and summary["execution"]
+    assert summary["images"] and all(p.startswith(str(tmp_path / "d")) for p in summary["images"])
 
 
 def test_the_simulated_user_accepts_only_its_wish_on_what_it_pointed_at():

@@ -39,9 +39,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-video", action="store_true", help="do not write demo.gif")
 
 
+def _offscreen_gl() -> None:
+    """MuJoCo renders offscreen; without a display (``make demo`` on a server) its default
+    GLFW backend cannot make a context, so EGL is chosen unless the user chose already.
+    Must run before mujoco is first imported."""
+    import os
+    import sys
+    if "MUJOCO_GL" not in os.environ and sys.platform.startswith("linux") \
+            and not os.environ.get("DISPLAY"):
+        os.environ["MUJOCO_GL"] = "egl"
+
+
 def run(args) -> int:
     import sys
     from pathlib import Path
+
+    _offscreen_gl()
+    from intent.errors import IntentError
+    for package in ("robot", "perception"):
+        try:
+            __import__(package)
+        except ModuleNotFoundError as exc:
+            if exc.name != package:
+                raise
+            # An editable install made before the package existed does not map it.
+            raise IntentError(f"cannot import {package}: (re)install the package with its "
+                              f"extras (pip install -e '.[all]')") from None
 
     from intent.demo import FRAMES_PER_TARGET, DemoConfig, describe, run_demo, spec_summary
 
