@@ -102,7 +102,8 @@ class Evaluation:
                     tally.setup_failures += 1
                     tally.failures.append(results[0]["reason"])
                     continue
-                key = f"{tool}/{part}->{target[0] if target else E.DEFAULT_PLACE}"
+                key = (f"{tool}/{part}" if part else tool) + \
+                    f"->{target[0] if target else E.DEFAULT_PLACE}"
                 tally.add(key, results[1]["success"], results[1]["reason"])
             elif name == "placeOn":
                 obj, part, dest, dest_part = entry
