@@ -50,7 +50,7 @@ PALM_ABOVE_TCP = 0.022     # m from the TCP up to the open knuckles' underside (
 KNUCKLE_GAP = 0.044        # m between the open knuckles' inner faces
 HAND_OPENING = 0.095       # m: widest part the open fingertips go around (10.8 cm less margin)
 PUSH_LANE = 0.06           # m: half-width of the strip the closed fist sweeps
-PUSH_TOLERANCE = 0.03      # rad of joint error a push start may keep (its approach is guarded)
+PUSH_TOLERANCE = 0.03      # rad of joint error a guarded approach may start with
 PUSH_GAP = 0.07            # m from the fist's axis back from the part's near face at the start
 FREE_RADIUS = 0.11         # m kept free around the default place
 # The hand-over pose: in front of the user (who sits at −y beside the arm's base), at chest
@@ -140,10 +140,11 @@ class Primitives:
                 names.add(f"{label[1]}({label[0]})" if label[1] else label[0])
         return ", ".join(sorted(names)) or "nothing"
 
-    def _plan(self, poses, what: str, free=(0,)):
+    def _plan(self, poses, what: str, free=(0,), lines=()):
         """Reachability of every pose of a primitive before moving: the first unreachable
         one as a reason, else None. Poses whose index is in ``free`` must also be free of
-        contact between the arm and the world (an IK solution through the table is none).
+        contact between the arm and the world (an IK solution through the table is none);
+        each (i, j) in ``lines`` must be a feasible straight line from pose i to pose j.
         The joint solutions are kept in ``self.planned`` for the motion to use."""
         self.planned = []
         for i, (name, pos, rot) in enumerate(poses):
@@ -156,6 +157,14 @@ class Primitives:
             if i in free and self.arm.collides(q, held):
                 return (f"{what}: {name} at ({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}) puts "
                         f"the arm into {self._label_names(self.arm.collisions(q, held))}")
+        # Straight lines between poses (i → j) must be feasible from the planned start.
+        for i, j in lines:
+            name, pos, rot = poses[j]
+            if np.linalg.norm(np.asarray(pos) - np.asarray(poses[i][1])) < 1e-6:
+                continue
+            if self.arm.plan_line(pos, rot, start_q=self.planned[i]) is None:
+                return (f"{what}: {name} unreachable in a straight line from the "
+                        f"{poses[i][0]}")
         return None
 
     def _yaw_choices(self, axis):
@@ -215,7 +224,7 @@ class Primitives:
             via = np.array([pre[0], pre[1], max(pre[2], obj_top + 0.08)])
             poses = [("approach", via, rot), ("pre-grasp", pre, rot),
                      ("grasp pose", target, rot), ("lift", target + [0, 0, lift], rot)]
-            plan = self._plan(poses, name, free=(0, 1))
+            plan = self._plan(poses, name, free=(0, 1), lines=((0, 1), (1, 2), (2, 3)))
             if plan is None:
                 break
         if plan is not None:
@@ -383,11 +392,20 @@ class Primitives:
         bottom = P.points_of(self.model, self.data, held_geoms)[:, 2].min()
         drop = tcp[2] - bottom                    # TCP height above the object's underside
         target = np.array([spot[0], spot[1], spot[2] + drop + 0.01])
-        plan = self._plan([("above the spot", target + [0, 0, APPROACH], rot),
-                           ("set-down pose", target, rot)], name)
+        above = target + [0, 0, APPROACH]
+        # A destination below the table top (a chair seat) is reached from over the table's
+        # height, straight down, so the joint-space move cannot sweep through the table edge.
+        via = np.array([above[0], above[1], max(above[2], self.world.table_top_z + 0.12)])
+        plan = self._plan([("over the spot", via, rot), ("above the spot", above, rot),
+                           ("set-down pose", target, rot)], name, free=(0, 1),
+                          lines=((0, 1), (1, 2)))
         if plan is not None:
             return Result("placeOn", False, plan)
-        motion = self.arm.move_to(target + [0, 0, APPROACH], rot, what="above the spot")
+        # Carrying a load the arm may keep a little joint error; the set-down is guarded.
+        motion = self.arm.move_joints(self.planned[0], tolerance=PUSH_TOLERANCE)
+        if motion.ok and np.linalg.norm(via - above) > 1e-6:
+            motion = self.arm.move_line(above, rot, speed=0.1, tolerance=PUSH_TOLERANCE,
+                                        what="above the spot")
         if not motion.ok:
             return Result("placeOn", False, f"{name}: {motion.reason}")
         landing = frozenset(set(range(self.model.ngeom)) - set(held_geoms)
@@ -530,7 +548,7 @@ class Primitives:
             plan = self._plan([("above the push start", via, rot),
                                ("push start", start, rot),
                                ("push end", start + (PUSH_GAP + distance + 0.02) * d, rot)],
-                              name, free=(0, 1))
+                              name, free=(0, 1), lines=((0, 1), (1, 2)))
             if plan is None:
                 chosen = (d, v, start, rot)
                 break
@@ -604,7 +622,7 @@ class Primitives:
             bottom = np.array([press_xy[0], press_xy[1], top_z - travel_range - 0.004]) \
                 - pinch_off
             plan = self._plan([("above the button", above + [0, 0, 0.06], rot),
-                               ("button", bottom, rot)], name)
+                               ("button", bottom, rot)], name, lines=((0, 1),))
             if plan is None:
                 chosen = (above, bottom, rot)
                 break
