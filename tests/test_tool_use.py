@@ -206,3 +206,12 @@ def test_rows_the_arm_cannot_do_alone_are_named_with_the_reason():
     assert "without grasping it" in evaluate._not_alone(ROWS["mug:pourIn"])
     assert "names no receiving container" in evaluate._not_alone(ROWS["mug:pourOut"])
     assert evaluate._not_alone(ROWS["knife+table:use"]) is None
+
+
+def test_robot_eval_counts_tool_use_trials_per_entry():
+    report = evaluate.run(trials=2, seed=0, primitives=("insertInTo",), tasks=False)
+    insert = report["primitives"]["insertInTo"]
+    assert insert["trials"] == 2 and insert.get("setup_failures", 0) == 0
+    assert set(insert["by_target"]) == {"bottle->mug", "bottle->bowl"}
+    assert insert["successes"] == 2, insert["failures"]
+    assert report["realtime_factor"] > 1
