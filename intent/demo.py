@@ -67,9 +67,10 @@ SCENARIOS = {
 DEFAULT_SCENARIO = "pour"
 DEFAULT_DROPS = 12          # liquid drops for a pour of another scenario (robot.eval_config)
 CAMERA = "user_view"        # the frames perception sees: the seated user's eyes
-# The arm at work is filmed by a bystander's free camera (lookat, distance, azimuth,
-# elevation): from the user's view the arm hides the objects and leaves the picture.
-EXEC_CAMERA = ((0.40, 0.0, 0.86), 1.2, 240.0, -24.0)
+# The arm at work is filmed by a bystander's free camera aimed 12 cm above the pointed
+# objects' centre, from across the table (distance m, azimuth and elevation deg): from the
+# user's own view the arm hides the objects and leaves the picture at the top.
+EXEC_VIEW = (0.12, 1.0, 160.0, -30.0)
 FRAMES_PER_TARGET = 8       # laser frames per pointed object (dwell needs 5, at 10 fps)
 VIDEO_EVERY_S = 0.4         # simulated seconds between GIF frames
 VIDEO_SIZE = (216, 288)     # GIF frame height, width
@@ -206,7 +207,7 @@ class Camera:
     """Offscreen pictures of a world from a named camera or a free one
     ``(lookat, distance, azimuth, elevation)``; one renderer, reused."""
 
-    def __init__(self, world, camera=EXEC_CAMERA, size=STEP_IMAGE_SIZE):
+    def __init__(self, world, camera, size=STEP_IMAGE_SIZE):
         import mujoco
         self.world = world
         self.renderer = mujoco.Renderer(world.model, size[0], size[1])
@@ -229,7 +230,7 @@ class Recorder:
     """GIF frames of the execution: a step hook of the arm taking a picture every
     ``every_s`` simulated seconds (it reads the state, never changes it)."""
 
-    def __init__(self, world, camera=EXEC_CAMERA, every_s: float = VIDEO_EVERY_S,
+    def __init__(self, world, camera, every_s: float = VIDEO_EVERY_S,
                  size=VIDEO_SIZE):
         self.every = max(1, int(round(every_s / world.model.opt.timestep)))
         self.picture = Camera(world, camera, size)
@@ -243,6 +244,19 @@ class Recorder:
 
     def close(self) -> None:
         self.picture.close()
+
+
+def bystander_view(world, objects) -> tuple:
+    """The free camera ``(lookat, distance, azimuth, elevation)`` of :data:`EXEC_VIEW`
+    aimed above the centre of ``objects`` as they stand before the arm moves."""
+    import numpy as np
+    lift, distance, azimuth, elevation = EXEC_VIEW
+    # An object's place is the mean of its functional parts' geoms (a fixed object's body
+    # frame, the table's, is not where its top is).
+    centre = np.mean([world.data.geom_xpos[[g for part in world.parts[o]
+                                            for g in world.part_geoms(o, part)]].mean(axis=0)
+                      for o in objects], axis=0)
+    return (centre + np.array([0.0, 0.0, lift]), distance, azimuth, elevation)
 
 
 def execute(world, liquids, steps: list[dict], hand_over: bool, seed: int,
@@ -328,9 +342,10 @@ def run_demo(config: DemoConfig | None = None) -> dict:
     timing["reasoning_s"] = time.perf_counter() - t
 
     out = Path(config.out) if config.out is not None else None
-    recorder = Recorder(world) if (config.video and out is not None
+    view = bystander_view(world, scenario.attend)
+    recorder = Recorder(world, view) if (config.video and out is not None
                                            and accepted is not None) else None
-    snapshot = Camera(world) if out is not None else None
+    snapshot = Camera(world, view) if out is not None else None
     execution, step_images, timing["execution_s"] = [], [], 0.0
     before = snapshot() if snapshot is not None else None
     if accepted is not None:
