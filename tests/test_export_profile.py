@@ -40,3 +40,13 @@ def test_export_with_a_profile_matches_rank(tmp_path, capsys):
     for task, p in ranked.items():
         assert printed[task] == pytest.approx(p, abs=5e-6)
     assert ranked["place"] != pytest.approx(0.8)     # learned, not the class prior
+
+
+def test_export_with_a_missing_profile_fails_and_creates_nothing(tmp_path, capsys):
+    scene = tmp_path / "knife.json"
+    scene.write_text('{"objects": [{"name": "knife"}]}')
+    missing = tmp_path / "nobody.json"
+    assert main(["export", str(scene), "--profile", str(missing)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert str(missing) in err and len(err.splitlines()) == 1
+    assert not missing.exists()

@@ -17,7 +17,12 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from intent.reasoner import Reasoner
 
-    reasoner = Reasoner(logic=args.logic, profile=args.profile)
+    profile = None
+    if args.profile is not None:
+        # Exporting only reads: a missing profile is an error, never a new empty file.
+        from intent.profile import Profile
+        profile = Profile.load(args.profile)
+    reasoner = Reasoner(logic=args.logic, profile=profile)
     scene = reasoner.load_scene(args.scene)
     text = reasoner.export(scene)
     if args.json:
