@@ -347,21 +347,20 @@ def run_demo(config: DemoConfig | None = None) -> dict:
                                            and accepted is not None) else None
     snapshot = Camera(world, view) if out is not None else None
     execution, step_images, timing["execution_s"] = [], [], 0.0
-    before = snapshot() if snapshot is not None else None
-    if accepted is not None:
-        from robot.eval_config import HAND_OVER_TASKS
-        try:
+    try:
+        before = snapshot() if snapshot is not None else None
+        if accepted is not None:
+            from robot.eval_config import HAND_OVER_TASKS
             execution, step_images, timing["execution_s"] = execute(
                 world, liquids, accepted["steps"], accepted["task"] in HAND_OVER_TASKS,
                 scenario.seed, recorder, snapshot)
-        finally:
-            if recorder is not None:
-                recorder.close()
-    if snapshot is not None:
-        snapshot.close()
-        bad = next((r for r in execution if not r["success"]), None)
-        if bad is not None and failure is None:
-            failure = f"{bad['action']} failed: {bad['reason']}"
+    finally:
+        for renderer in (recorder, snapshot):
+            if renderer is not None:
+                renderer.close()
+    bad = next((r for r in execution if not r["success"]), None)
+    if bad is not None and failure is None:
+        failure = f"{bad['action']} failed: {bad['reason']}"
     timing["total_s"] = time.perf_counter() - started
 
     success = (failure is None and perception_ok and accepted is not None

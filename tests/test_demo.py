@@ -121,3 +121,18 @@ def test_bad_options_are_one_line_errors(tmp_path, args, named):
     assert out.returncode == 2, out.stdout
     assert out.stderr.startswith("intent: error:") and out.stderr.count("\n") == 1
     assert named in out.stderr
+
+
+def test_a_failed_step_is_reported_and_success_is_false(monkeypatch):
+    # pourIn on a single mug: the mug is to receive and nothing pours into it, so the
+    # sequence's pourWith finds nothing in the hand — a real executor failure, not faked.
+    from intent.reasoner import Reasoner
+    (cand,) = [c for c in Reasoner().rank({"objects": [{"name": "mug"}]})
+               if c["task"] == "pourIn"]
+    assert cand["steps"][0]["action"] != "grasp"
+    monkeypatch.setattr(D, "perceive", _perceived(("mug",)))
+    summary = D.run_demo(D.DemoConfig(attend=("mug",), intent="pourIn", others=()))
+    assert summary["accepted"]["task"] == "pourIn" and summary["perception"]["ok"]
+    assert summary["execution"] and summary["execution"][0]["success"] is False
+    assert summary["success"] is False
+    assert summary["failure"].startswith(summary["execution"][0]["action"] + " failed")
