@@ -37,11 +37,11 @@ from __future__ import annotations
 import json
 import sys
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Callable, TextIO
 
-from intent.errors import IntentError
+from intent.errors import IntentError, RuleBaseError
 
 
 @dataclass(frozen=True)
@@ -286,6 +286,46 @@ def execute(world, liquids, steps: list[dict], hand_over: bool, seed: int,
     return results, images, executor.wall_time
 
 
+@dataclass
+class Confirmation:
+    """The proposals for the perceived scene and the user's answers to them."""
+
+    scene: dict                        # the perceived scene, validated (SPEC §8 form)
+    candidates: list[dict]
+    accepted: dict | None = None
+    answers: list[dict] = field(default_factory=list)
+    learned: dict | None = None        # Reasoner.feedback's report of the yes
+    unsure: bool | None = None
+    failure: str | None = None
+
+
+def propose_and_confirm(reasoner, perceived: dict, scenario: Scenario,
+                        config: DemoConfig) -> Confirmation:
+    """Rank the fused candidates of the perceived scene and ask the user (simulated, or a
+    person with ``config.interactive``); the yes teaches the habit learner."""
+    if not perceived["objects"]:
+        return Confirmation(perceived, [], failure="perception selected no object")
+    scene = reasoner.scene(perceived)
+    try:
+        candidates = reasoner.rank(scene)
+    except RuleBaseError as exc:
+        # The engine could not evaluate what perception saw (e.g. an object none of whose
+        # parts was detected): the run fails and says where.
+        return Confirmation(scene.to_dict(), [], failure="reasoning failed on the perceived "
+                            f"scene: {str(exc).splitlines()[0]}")
+    asked = Confirmation(scene.to_dict(), candidates, unsure=reasoner.unsure(candidates))
+    if config.interactive:
+        asked.accepted, asked.answers, asked.learned = _ask_a_person(reasoner, scene, config)
+    else:
+        asked.accepted, asked.answers = simulated_answers(candidates, scenario.attend,
+                                                          scenario.intent)
+        if asked.accepted is not None:
+            asked.learned = reasoner.feedback(scene, asked.accepted)
+    if asked.accepted is None:
+        asked.failure = "no proposal was accepted"
+    return asked
+
+
 def run_demo(config: DemoConfig | None = None) -> dict:
     """Run the demo; returns the summary (SPEC §8's keys first, then the details)."""
     from intent.habits import Eq2Learner
@@ -317,28 +357,13 @@ def run_demo(config: DemoConfig | None = None) -> dict:
     detected = tuple(o["name"] for o in seen.scene["objects"])
     perception_ok = detected == scenario.attend
 
-    failure = None
-    candidates, accepted, answers, learned, unsure = [], None, [], None, None
     t = time.perf_counter()
-    if not detected:
-        failure = "perception selected no object"
-        scene_dict = seen.scene
-    else:
-        scene = reasoner.scene(seen.scene)
-        scene_dict = scene.to_dict()
-        candidates = reasoner.rank(scene)
-        unsure = reasoner.unsure(candidates)
-        if config.interactive:
-            accepted, answers, learned = _ask_a_person(reasoner, scene, config)
-        else:
-            accepted, answers = simulated_answers(candidates, scenario.attend, scenario.intent)
-            if accepted is not None:
-                learned = reasoner.feedback(scene, accepted)
-        if not perception_ok:
-            failure = (f"perception selected {'+'.join(detected)}, the user pointed at "
-                       f"{'+'.join(scenario.attend)}")
-        if accepted is None and failure is None:
-            failure = "no proposal was accepted"
+    asked = propose_and_confirm(reasoner, seen.scene, scenario, config)
+    accepted, failure = asked.accepted, asked.failure
+    if not perception_ok and detected:
+        # The wrong objects: whatever happened next, this is where the chain broke.
+        failure = (f"perception selected {'+'.join(detected)}, the user pointed at "
+                   f"{'+'.join(scenario.attend)}")
     timing["reasoning_s"] = time.perf_counter() - t
 
     out = Path(config.out) if config.out is not None else None
@@ -367,8 +392,8 @@ def run_demo(config: DemoConfig | None = None) -> dict:
                and bool(execution) and all(r["success"] for r in execution))
     summary = {
         "success": success,
-        "scene": scene_dict,
-        "candidates": candidates,
+        "scene": asked.scene,
+        "candidates": asked.candidates,
         "accepted": accepted,
         "execution": execution,
         "images": [],
@@ -377,11 +402,12 @@ def run_demo(config: DemoConfig | None = None) -> dict:
         "user": {"kind": "person" if config.interactive else "simulated",
                  "pointed_at": list(scenario.attend),
                  "intent": None if config.interactive else scenario.intent,
-                 "answers": answers, "proposals": len(answers), "learned": learned},
+                 "answers": asked.answers, "proposals": len(asked.answers),
+                 "learned": asked.learned},
         "perception": {"ok": perception_ok, "detected": list(detected),
                        "frames": len(seen.frames), "fps": round(seen.fps, 1),
                        "log": seen.log},
-        "unsure": unsure,
+        "unsure": asked.unsure,
         "world": {"objects": list(world.objects), "seed": scenario.seed,
                   "liquid": dict(scenario.liquid)},
         "timing_s": {k: round(v, 3) for k, v in timing.items()},

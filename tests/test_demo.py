@@ -136,3 +136,15 @@ def test_a_failed_step_is_reported_and_success_is_false(monkeypatch):
     assert summary["execution"] and summary["execution"][0]["success"] is False
     assert summary["success"] is False
     assert summary["failure"].startswith(summary["execution"][0]["action"] + " failed")
+
+
+def test_an_object_seen_without_parts_ends_the_run_cleanly(monkeypatch):
+    # Perception may find an object but none of its parts ("parts": {}); whatever the
+    # engine makes of that, the demo reports a failed run instead of stopping with an error.
+    def perceive(world, scenario, config, rulebase):
+        return D.Perception({"objects": [{"name": "switch", "confidence": 0.4, "parts": {}}]},
+                            [], [], {}, 0.0)
+    monkeypatch.setattr(D, "perceive", perceive)
+    summary = D.run_demo(D.DemoConfig())
+    assert summary["success"] is False and summary["execution"] == []
+    assert summary["failure"].startswith("perception selected switch")
