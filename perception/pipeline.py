@@ -1,8 +1,8 @@
 """Camera frames in, the scene JSON of SPEC §8 out: laser, network, dwell, instances.
 
 Per frame (:meth:`Perceiver.observe`): find the laser spot (:class:`~perception.laser.
-SpotDetector`), run the network (:class:`~perception.predictor.Predictor`), take the object
-instance under the spot (:func:`~perception.scene_builder.instance_at`) and feed its name —
+SpotDetector`); if there is exactly one, run the network
+(:class:`~perception.predictor.Predictor`) and take the object instance under the spot (:func:`~perception.scene_builder.instance_at`) and feed its name —
 or None for no spot, two spots, or a spot on the background — to the
 :class:`~perception.laser.DwellSelector`. An object's part and object confidences are
 averaged over the frames the spot was on it. :meth:`Perceiver.scene` lists the selected
@@ -72,10 +72,10 @@ class Perceiver:
     def observe(self, frame) -> FrameResult:
         rgb = as_rgb_uint8(frame, "frame")
         reading = self.detector.detect(rgb)
-        prediction = self.predictor.predict(rgb)
         instance = None
-        if reading.spot is not None:
+        if reading.spot is not None:   # the network only runs when there is a spot to look under
             s = reading.spot
+            prediction = self.predictor.predict(rgb)
             instance = instance_at(prediction, s.x, s.y, self.predictor.labels,
                                    self.allowed_parts, self.rules)
         pointed = instance.name if instance is not None else None

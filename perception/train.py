@@ -105,7 +105,7 @@ def _batches(data: Dataset, rng: np.random.Generator, batch: int, crop: tuple[in
 
 def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
           synth: SynthConfig | None = None, progress=print, validation: Dataset | None = None,
-          extra: dict | None = None):
+          extra: dict | None = None, init=None):
     """Train on ``data``, save weights and meta to ``out_dir``; return the training summary."""
     import torch
     import torch.nn.functional as F
@@ -119,6 +119,14 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
                                input_hw=(data.objects.shape[1], data.objects.shape[2]),
                                width=config.width)
     net = model_mod.build(meta)
+    previous = None
+    if init is not None:   # continue from earlier weights (same names and width)
+        old, old_meta = model_mod.load(init)
+        if (old_meta.objects, old_meta.parts, old_meta.width) != (meta.objects, meta.parts, meta.width):
+            from intent.errors import PerceptionError
+            raise PerceptionError(f"{init}: its classes or width differ from this run's")
+        net.load_state_dict(old.state_dict())
+        previous = old_meta.training
     w_obj = torch.from_numpy(class_weights(data.objects, len(labels.objects) + 1))
     w_part = torch.from_numpy(class_weights(data.parts, len(labels.parts) + 1))
     steps_per_epoch = max(1, len(data.objects) // config.batch)
@@ -175,6 +183,8 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
                      "train_seed_range": None, "history": history,
                      "stopped_early": stopped_early,
                      "seconds": round(time.monotonic() - t0, 1), **(extra or {})}
+    if previous is not None:
+        meta.training["continued_from"] = previous
     if synth is not None:
         meta.training["synth"]["fovy"] = list(synth.fovy)
         meta.training["synth"]["spot_core_px"] = list(synth.spot_core_px)

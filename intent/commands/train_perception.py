@@ -14,6 +14,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--threads", type=int, default=2, help="torch threads (default 2)")
     parser.add_argument("--time-limit", type=float, default=1200.0,
                         help="stop training after this many seconds (default 1200)")
+    parser.add_argument("--init", default=None,
+                        help="continue training from the weights in this directory")
+    parser.add_argument("--lr", type=float, default=3e-3, help="peak learning rate (default 3e-3)")
+    parser.add_argument("--skip-verifier", action="store_true",
+                        help="keep the spot verifier already in --out (with --init)")
     parser.add_argument("--cache", default=None,
                         help="an .npz to keep the rendered views in (reused if it matches)")
 
@@ -41,19 +46,29 @@ def run(args) -> int:
     labels = LabelSpace.from_world_assets()
     synth = SynthConfig()
     config = TrainConfig(n=args.n, epochs=args.epochs, seed=args.seed, threads=args.threads,
-                         time_limit_s=args.time_limit)
+                         time_limit_s=args.time_limit, lr=args.lr)
     out = args.out or DEFAULT_WEIGHTS
     data = load_or_render(args.cache, args.n, args.seed, labels, synth, progress=say)
     import torch
 
     torch.set_num_threads(args.threads)
-    say("training the laser-spot verifier")
-    verifier, spot_summary = train_verifier(data.images, data.spots, SpotDetector(),
-                                            seed=args.seed, progress=say)
-    verifier.save(out)
+    if args.skip_verifier:
+        from pathlib import Path
+
+        from perception.model import META_FILE
+        meta_path = Path(args.init or out) / META_FILE
+        try:
+            spot_summary = json.loads(meta_path.read_text())["training"]["spot_verifier"]
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise PerceptionError(f"--skip-verifier: {meta_path} records no verifier ({exc})") from exc
+    else:
+        say("training the laser-spot verifier")
+        verifier, spot_summary = train_verifier(data.images, data.spots, SpotDetector(),
+                                                seed=args.seed, progress=say)
+        verifier.save(out)
     say("training the segmentation network")
     summary = train(config, labels, data, out, synth=synth, progress=say,
-                    extra={"spot_verifier": spot_summary})
+                    extra={"spot_verifier": spot_summary}, init=args.init)
     summary["spot_verifier"] = spot_summary
     if args.json:
         print(json.dumps(summary))

@@ -1,0 +1,51 @@
+"""The perception commands: figures as JSON on stdout, one-line errors for bad options."""
+import json
+import subprocess
+import sys
+
+from perception.predictor import DEFAULT_WEIGHTS
+
+
+def intent(*args):
+    return subprocess.run([sys.executable, "-m", "intent", *args], capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_perception_eval_json_has_the_spec_keys():
+    out = intent("perception-eval", "--n", "2", "--seed", "7", "--frames", "6", "--json")
+    assert out.returncode == 0, out.stderr
+    figures = json.loads(out.stdout)
+    for key in ("object_accuracy", "part_miou", "laser_hit_rate", "fps", "n"):
+        assert key in figures
+    assert figures["n"] == 2 and figures["frames"] == 12
+    for key in ("object_accuracy", "part_miou", "laser_hit_rate"):
+        assert 0.0 <= figures[key] <= 1.0
+    assert figures["fps"] > 0
+    assert figures["seeds"][0] >= 10 ** 9            # the evaluation seed range
+
+
+def test_perception_eval_bad_options_are_one_line_errors(tmp_path):
+    for args in (["--n", "0"], ["--seed", "-1"], ["--frames", "0"], ["--weights", str(tmp_path)]):
+        out = intent("perception-eval", *args)
+        assert out.returncode == 2, (args, out.stderr)
+        assert out.stderr.startswith("intent: error:") and out.stderr.count("\n") == 1
+
+
+def test_shipped_weights_are_small_and_name_their_classes():
+    meta = json.loads((DEFAULT_WEIGHTS / "model.json").read_text())
+    assert meta["objects"] and meta["parts"]
+    total = sum(p.stat().st_size for p in DEFAULT_WEIGHTS.iterdir())
+    assert total < 5 * 2 ** 20
+
+
+def test_train_perception_smoke(tmp_path):
+    """A tiny run (6 views, 1 epoch) writes loadable weights with the names beside them."""
+    out = intent("train-perception", "--n", "6", "--epochs", "1", "--threads", "1",
+                 "--out", str(tmp_path), "--json")
+    assert out.returncode == 0, out.stderr
+    summary = json.loads(out.stdout)
+    assert summary["history"] and (tmp_path / "model.pt").is_file()
+    from perception.predictor import Predictor
+
+    predictor = Predictor(tmp_path, threads=1)
+    assert predictor.labels.objects == tuple(json.loads((tmp_path / "model.json").read_text())["objects"])
