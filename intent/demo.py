@@ -456,6 +456,8 @@ def write_images(summary: dict, seen: Perception, before, step_images: list,
         obj = next((o for o in summary["scene"]["objects"] if o["name"] == name), None)
         conf = f" {obj['confidence']:.2f}" if obj else ""
         panels.append((seen.frames[k], f"laser dwell → {name}{conf}", entry["spot"]))
+    if summary["candidates"]:
+        panels.append((None, _proposals_text(summary), None))
     if before is not None:
         path = frames_dir / "step_0_start.png"
         plt.imsave(path, before)
@@ -489,9 +491,17 @@ def write_images(summary: dict, seen: Perception, before, step_images: list,
 def _strip(panels, summary: dict, path: Path) -> None:
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * len(panels), 3.3))
+    widths = [0.7 if image is None else 1.0 for image, _, _ in panels]
+    fig, axes = plt.subplots(1, len(panels), figsize=(3.2 * sum(widths), 3.3),
+                             gridspec_kw={"width_ratios": widths})
     axes = [axes] if len(panels) == 1 else list(axes)
     for ax, (image, title, spot) in zip(axes, panels):
+        if image is None:        # the proposals and the user's answers, as text
+            ax.text(0.0, 0.9, title, va="top", ha="left", fontsize=7, family="monospace",
+                    transform=ax.transAxes)
+            ax.set_title("proposals → the user's answers", fontsize=8)
+            ax.axis("off")
+            continue
         ax.imshow(image)
         if spot is not None:
             ax.add_patch(plt.Circle(spot, 9, fill=False, color="yellow", lw=1.2))
@@ -511,6 +521,22 @@ def _strip(panels, summary: dict, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def _proposals_text(summary: dict, limit: int = 8) -> str:
+    """The ranked proposals with [Bel, Pl] and the answer each got (· = not asked)."""
+    answers = [a["answer"] for a in summary["user"]["answers"]]
+    lines = []
+    for c in summary["candidates"][:limit]:
+        k = c["rank"] - 1
+        answer = answers[k] if k < len(answers) else "·"
+        lines.append(f"{c['rank']}. {c['task']:<8} [{c['bel']:.2f}, {c['pl']:.2f}] "
+                     f"{ {'y': 'yes', 'n': 'no'}.get(answer, answer)}")
+    if len(summary["candidates"]) > limit:
+        lines.append(f"… {len(summary['candidates']) - limit} more")
+    who = "a person" if summary["user"]["kind"] == "person" else \
+        f"simulated user\nwants {summary['user']['intent']}"
+    return "\n".join(lines) + f"\n\n{who}"
 
 
 def _gif(frames, path: Path, fps: float = 8.0) -> None:
