@@ -483,7 +483,8 @@ def write_images(summary: dict, seen: Perception, before, step_images: list,
         written.append(path)
     if recorder is not None and recorder.frames:
         path = out / "demo.gif"
-        _gif(recorder.frames, path)
+        # The user's laser dwell first (as perception saw it), then the arm at work.
+        _gif(list(seen.frames) + recorder.frames, path)
         written.append(path)
     return written
 
@@ -544,7 +545,9 @@ def _gif(frames, path: Path, fps: float = 8.0) -> None:
     0.4 simulated seconds, 8 fps plays the arm at about three times its speed."""
     from PIL import Image
 
-    images = [Image.fromarray(f) for f in frames]
+    size = (frames[-1].shape[1], frames[-1].shape[0])
+    images = [Image.fromarray(f) if (f.shape[1], f.shape[0]) == size
+              else Image.fromarray(f).resize(size) for f in frames]
     images[0].save(path, save_all=True, append_images=images[1:],
                    duration=int(1000 / fps), loop=0, optimize=True)
 
