@@ -21,7 +21,7 @@ needs_weights = pytest.mark.skipif(not (DEFAULT_WEIGHTS / "model.json").is_file(
 
 @needs_weights
 def test_default_demo_runs_the_whole_chain(tmp_path):
-    summary = D.run_demo(D.DemoConfig(out=tmp_path, video=False))
+    summary = D.run_demo(D.DemoConfig(out=tmp_path))
     assert SPEC_DEMO_KEYS <= set(summary)
     scenario = D.SCENARIOS[D.DEFAULT_SCENARIO]
     # the laser-pointed objects are the scene's objects, in the order they were pointed at
@@ -41,6 +41,9 @@ def test_default_demo_runs_the_whole_chain(tmp_path):
     for image in summary["images"]:
         assert (tmp_path / image.split(str(tmp_path) + "/")[-1]).stat().st_size > 1000
     assert (tmp_path / "demo_strip.png").is_file()
+    from PIL import Image
+    with Image.open(tmp_path / "demo.gif") as gif:   # the laser frames, then the arm
+        assert gif.n_frames > summary["perception"]["frames"]
     assert json.loads((tmp_path / "summary.json").read_text())["success"] is True
 
 
