@@ -32,3 +32,8 @@ default_part(toothbrush, holdingPart).
 default_part(toothbrush, brushingPart).
 default_part(hammer, holdingPart).
 default_part(hammer, poundingPart).
+
+% has_part(O, P) facts come from the scene (the parts perception saw on O). This clause
+% never succeeds; it only defines the predicate, so that a scene in which no part was
+% seen still answers (with no part-based candidates) instead of raising "no clauses".
+has_part(_, _) :- fail.
