@@ -65,7 +65,6 @@ SCENARIOS = {
                      seed=6, liquid=(("bottle", 12),)),
 }
 DEFAULT_SCENARIO = "pour"
-DEFAULT_DROPS = 12          # liquid drops for a pour of another scenario (robot.eval_config)
 CAMERA = "user_view"        # the frames perception sees: the seated user's eyes
 # The arm at work is filmed by a bystander's free camera aimed 12 cm above the pointed
 # objects' centre, from across the table (distance m, azimuth and elevation deg): from the
