@@ -67,7 +67,9 @@ def run(args) -> int:
         print(json.dumps({"candidates": candidates, "unsure": unsure,
                           "unsure_mu": reasoner.unsure_mu}, indent=2))
         return 0
-    if unsure:
+    if not candidates:
+        print("no candidates: no fusion rule applies to the objects and parts seen")
+    elif unsure:
         print(f"unsure: the best candidate's μ is below {reasoner.unsure_mu}")
     for c, f in zip(candidates, fused):
         print(f"{c['rank']:3d}. {_describe(c)}")
