@@ -90,6 +90,7 @@ class DemoConfig:
     frames_per_target: int = FRAMES_PER_TARGET
     weights: str | Path | None = None      # perception weights folder (None: the shipped ones)
     logic: str | Path | None = None
+    profile: str | Path | None = None      # the user's profile: habits persist across runs
     out: Path | None = None
     video: bool = True
     threads: int = 1                       # torch threads for perception (the machine is shared)
@@ -334,8 +335,11 @@ def run_demo(config: DemoConfig | None = None) -> dict:
     if config.frames_per_target < 1:
         raise IntentError(f"--frames {config.frames_per_target}: must be at least 1")
     started = time.perf_counter()
-    reasoner = Reasoner(config.logic, profile=None, seed=0,
-                        learner=Eq2Learner(alpha=0.1, initial="prior"))
+    # A new user (no profile) learns in memory with Eq. 2 from the class prior; a profile
+    # brings its own learner and keeps what this run's yes teaches.
+    reasoner = Reasoner(config.logic, profile=config.profile, seed=0,
+                        learner=None if config.profile is not None
+                        else Eq2Learner(alpha=0.1, initial="prior"))
     rulebase = reasoner.rulebase
     scenario = scenario_of(config)
     check_scenario(scenario, rulebase)

@@ -151,3 +151,14 @@ def test_an_object_seen_without_parts_ends_the_run_cleanly(monkeypatch):
     summary = D.run_demo(D.DemoConfig())
     assert summary["success"] is False and summary["execution"] == []
     assert summary["failure"].startswith("perception selected switch")
+
+
+def test_a_profile_keeps_what_the_yes_taught(monkeypatch, tmp_path):
+    monkeypatch.setattr(D, "perceive", _perceived(("mug",)))
+    profile = tmp_path / "user.json"
+    config = D.DemoConfig(attend=("mug",), intent="pourIn", others=(), profile=profile)
+    first = D.run_demo(config)["user"]["learned"]
+    assert first["task"] == "pourIn" and profile.is_file()
+    second = D.run_demo(config)["user"]["learned"]
+    assert second["before"] == first["after"]
+    assert second["after"]["pourIn"] > first["after"]["pourIn"]

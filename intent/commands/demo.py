@@ -36,6 +36,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="laser frames per pointed object (default: 8; the dwell needs 5)")
     parser.add_argument("--weights", metavar="DIR", default=None,
                         help="perception weights folder (default: the shipped ones)")
+    parser.add_argument("--profile", metavar="P", default=None,
+                        help="the user's profile (created if missing): the yes is learned "
+                             "and saved, and the proposals use the habits learned so far")
     parser.add_argument("--no-video", action="store_true", help="do not write demo.gif")
 
 
@@ -73,7 +76,7 @@ def run(args) -> int:
     config = DemoConfig(attend=args.objects, intent=args.intent, others=args.others,
                         seed=args.seed, interactive=args.interactive, say=say,
                         frames_per_target=FRAMES_PER_TARGET if args.frames is None else args.frames,
-                        weights=args.weights, logic=args.logic,
+                        weights=args.weights, logic=args.logic, profile=args.profile,
                         out=Path(args.out) if args.out else None, video=not args.no_video)
     summary = run_demo(config)
     if args.json:
