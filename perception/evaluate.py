@@ -47,7 +47,7 @@ class EvalConfig:
     tolerance: int = 2
     p_target: float = 0.8
     min_object_px: int = 25
-    threads: int = 2
+    threads: int = 1
 
 
 class _Confusion:

@@ -92,8 +92,8 @@ class SpotDetector:
     glow_min: float = 60.0         # laser chroma near the core above that farther out
     # The learned verifier (perception.spot_verifier.SpotVerifier) and its threshold:
     verifier: object = field(default=None, compare=False, repr=False)
-    verifier_logit: float = 1.0    # a candidate is a spot at log-odds ≥ this
-    verifier_margin: float = 1.5   # a second spot within this many log-odds: "multiple"
+    verifier_logit: float = 1.5    # a candidate is a spot at log-odds ≥ this
+    verifier_margin: float = 1.0   # a second spot within this many log-odds: "multiple"
     ambiguity: float = 0.75        # rules: a second spot this strong (relative): "multiple"
 
     def candidates(self, image) -> list[tuple[int, int]]:

@@ -36,9 +36,13 @@ class Predictor:
 
     A frame of another size than the network was trained on is resized to it, and the
     probability maps are resized back, so callers always work in frame pixels.
+
+    ``threads`` sets torch's (process-wide) thread count; 1 by default: on the shared 2-core
+    machine a second thread made inference up to 10× *slower* (thread barriers waiting on a
+    busy core), and the spot verifier's tiny batches even more so.
     """
 
-    def __init__(self, weights_dir=None, threads: int = 2):
+    def __init__(self, weights_dir=None, threads: int = 1):
         import torch
 
         from perception import model as model_mod

@@ -13,7 +13,7 @@ not drowned by the table and the background.
 
 Optimiser: AdamW; learning rate with a 5 % linear warm-up and a cosine decay over the run,
 where the run's progress is the larger of steps done / steps planned and time spent / time
-limit. Threads are capped (``threads``, default 2) and the wall-clock ``time_limit_s`` ends
+limit. Threads are capped (``threads``, default 1) and the wall-clock ``time_limit_s`` ends
 training, annealed, with what it has, so a run on the shared machine stays bounded. (When
 the time budget runs out faster than the step budget, the schedule follows the wall clock
 and the run is not bit-for-bit reproducible; with a generous limit it is, for a given seed
@@ -39,7 +39,7 @@ class TrainConfig:
     lr: float = 3e-3
     weight_decay: float = 1e-4
     seed: int = 0
-    threads: int = 2
+    threads: int = 1
     width: int = 12
     crop: tuple[int, int] = (128, 160)
     time_limit_s: float = 1200.0

@@ -11,7 +11,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--weights", default=None,
                         help="model directory (default: the shipped perception/weights)")
     parser.add_argument("--frames", type=int, default=12, help="frames per laser trial (default 12)")
-    parser.add_argument("--threads", type=int, default=2, help="torch threads (default 2)")
+    parser.add_argument("--threads", type=int, default=1,
+                        help="torch threads (default 1: faster than 2 on a busy machine)")
 
 
 def _allowed_parts(logic):

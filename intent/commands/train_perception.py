@@ -11,7 +11,8 @@ def add_arguments(parser) -> None:
                         help="training seed: scene seeds S*10^6 + i (default 0)")
     parser.add_argument("--out", default=None,
                         help="directory for model.pt + model.json (default: perception/weights)")
-    parser.add_argument("--threads", type=int, default=2, help="torch threads (default 2)")
+    parser.add_argument("--threads", type=int, default=1,
+                        help="torch threads (default 1; 2 was slower on the busy shared machine)")
     parser.add_argument("--time-limit", type=float, default=1200.0,
                         help="stop training after this many seconds (default 1200)")
     parser.add_argument("--init", default=None,
