@@ -90,6 +90,9 @@ def test_a_perception_mistake_is_reported_and_nothing_runs(monkeypatch):
     assert summary["execution"] == [] and summary["perception"]["ok"] is False
     assert "perception selected" in summary["failure"]
     assert summary["user"]["proposals"] == len(summary["candidates"]) > 0
+    text = D.describe(summary)      # the account printed without --json says so too
+    assert "NOT what the user pointed at" in text
+    assert text.splitlines()[-1].startswith("success: False — perception selected")
 
 
 def test_nothing_selected_is_a_failure_not_an_error(monkeypatch):
