@@ -27,7 +27,6 @@ objects), so a spill is a spill.
 """
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import dataclass
 
@@ -244,9 +243,8 @@ def build_world(objects=(), liquid: dict[str, int] | None = None, seed: int = 0,
                 radius: float = RADIUS) -> tuple[W.World, dict[str, Liquid]]:
     """:func:`robot.world.build_world` with ``liquid={container: n_drops}`` poured in.
 
-    Returns the world and ``{container: Liquid}``. When ``robot.world.build_world`` takes an
-    ``extend(spec)`` callback (run on the composed spec before it compiles), that is used;
-    until then this composes the world with robot.world's own steps, in the same order.
+    Returns the world and ``{container: Liquid}``; the drops are added through
+    ``build_world``'s ``extend(spec)`` callback, before the model compiles.
     """
     liquid = dict(liquid or {})
     objects = tuple(objects)
@@ -261,11 +259,8 @@ def build_world(objects=(), liquid: dict[str, int] | None = None, seed: int = 0,
         for name, n in liquid.items():
             cavities[name] = add_liquid(spec, name, n, catalogue[name], radius)
 
-    if "extend" in inspect.signature(W.build_world).parameters:
-        world = W.build_world(objects, seed=seed, arm=arm, shadows=shadows,
-                              placements=placements, extend=extend)
-    else:
-        world = _compose(objects, seed, arm, shadows, placements, extend)
+    world = W.build_world(objects, seed=seed, arm=arm, shadows=shadows,
+                          placements=placements, extend=extend)
     out = {}
     for name in liquid:
         bodies = np.array([world.model.body(f"{PREFIX}_{name}_{k}").id
@@ -274,50 +269,3 @@ def build_world(objects=(), liquid: dict[str, int] | None = None, seed: int = 0,
                           if world.model.geom_bodyid[g] in set(bodies.tolist()))
         out[name] = Liquid(name, cavities[name], bodies, geoms, radius)
     return world, out
-
-
-def _compose(objects, seed, arm, shadows, placements, extend) -> W.World:
-    """robot.world.build_world's steps with ``extend(spec)`` before the first compile.
-
-    Kept step for step in line with robot.world (the placements, the merged object XML, the
-    physics, scenery, the arm, cameras, the home keyframe, the contact tuning, the labels);
-    remove once robot.world.build_world takes ``extend``.
-    """
-    catalogue = W.available_objects()
-    unknown = [o for o in objects if o not in catalogue]
-    if unknown:
-        raise RobotError(f"no MJCF asset for object(s) {', '.join(unknown)} "
-                         f"(have {', '.join(sorted(catalogue))})")
-    if len(set(objects)) != len(objects):
-        raise RobotError(f"objects listed twice: {', '.join(objects)}")
-    table = next(a for a in catalogue.values() if a.placement == "fixed")
-    rng = np.random.default_rng(seed)
-    movable = [catalogue[o] for o in objects if catalogue[o].placement != "fixed"]
-    poses = W._sample_placements(movable, rng, placements or {})
-    bodies = [(table, (0.0, 0.0, 0.0), 0.0)]
-    bodies += [(a, poses[a.name][:3], poses[a.name][3]) for a in movable]
-    spec = mujoco.MjSpec.from_string(W._objects_xml(bodies))
-    spec.modelname = "jaco_table_world"
-    W._set_physics(spec)
-    W._add_scenery(spec, shadows)
-    if arm:
-        W._attach_jaco(spec)
-    W._add_cameras(spec)
-    extend(spec)
-    model = spec.compile()
-    qpos0 = model.qpos0.copy()
-    ctrl0 = np.zeros(model.nu)
-    if arm:
-        for adr, q in zip(W._arm_qpos_addresses(model), W.HOME_QPOS):
-            qpos0[adr] = q
-        ctrl0 = W._home_ctrl(model)
-        spec.add_key(name="home", qpos=qpos0.tolist(), ctrl=ctrl0.tolist())
-        model = spec.compile()
-    W._tune_contacts(model, [table.name] + [a.name for a in movable])
-    data = mujoco.MjData(model)
-    data.qpos[:] = qpos0
-    data.ctrl[:] = ctrl0
-    mujoco.mj_forward(model, data)
-    labels = W._labels(model, {a.name: a for a in [table] + movable}, set(objects))
-    parts = {o: catalogue[o].parts for o in objects}
-    return W.World(model, data, objects, parts, seed, arm, labels, qpos0)

@@ -24,6 +24,7 @@ import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import mujoco
 import numpy as np
@@ -172,13 +173,15 @@ class World:
 
 
 def build_world(objects=(), seed: int = 0, arm: bool = True, shadows: bool = False,
-                placements: dict[str, tuple[float, float, float]] | None = None) -> World:
+                placements: dict[str, tuple[float, float, float]] | None = None,
+                extend: Callable[[mujoco.MjSpec], None] | None = None) -> World:
     """The table, optionally the Jaco, and ``objects`` at seeded random placements.
 
     ``placements`` pins chosen objects to ``(x, y, yaw)`` instead of sampling them (for
     tests and for the evaluation's reachability sweeps). ``table`` may be listed like any
     object: the work table is always built, but its geoms carry the ``table`` label only
-    when it is one of ``objects``.
+    when it is one of ``objects``. ``extend(spec)``, if given, runs on the composed spec
+    before it compiles (e.g. :mod:`robot.liquid` adds its drops there).
     """
     objects = tuple(objects)
     catalogue = available_objects()
@@ -206,6 +209,8 @@ def build_world(objects=(), seed: int = 0, arm: bool = True, shadows: bool = Fal
     if arm:
         _attach_jaco(spec)
     _add_cameras(spec)
+    if extend is not None:
+        extend(spec)
 
     model = spec.compile()
     # The home keyframe needs the full qpos vector, known only once compiled: the arm at
