@@ -13,7 +13,7 @@ import json
 import numpy as np
 
 
-def make_figure(out, seed: int = 3, weights=None) -> dict:
+def make_figure(out, seed: int = 6, weights=None) -> dict:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -40,7 +40,9 @@ def make_figure(out, seed: int = 3, weights=None) -> dict:
     counts = np.bincount(truth_obj.ravel(), minlength=len(labels.objects) + 1)
     fixed = {labels.object_index(o) for o in fixed_objects(labels)}
     order = [k for k in np.argsort(-counts) if k and k not in fixed and counts[k] > 40][:2]
-    perceiver = Perceiver(predictor)
+    from intent.rulebase import RuleBase
+
+    perceiver = Perceiver(predictor, allowed_parts=RuleBase.load().default_parts)
     style = SpotStyle("red", 2.6, 4.5, 0.85, 0.8)
     frame = clean
     for k in order:
@@ -81,7 +83,7 @@ def make_figure(out, seed: int = 3, weights=None) -> dict:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out")
-    parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--seed", type=int, default=6)
     parser.add_argument("--weights", default=None)
     args = parser.parse_args(argv)
     print(json.dumps(make_figure(args.out, args.seed, args.weights)))
