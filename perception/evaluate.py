@@ -36,8 +36,8 @@ import numpy as np
 from perception.labels import LabelSpace
 from perception.seeds import evaluation_seeds
 from perception.spot import SpotStyle, draw_spot, wobble_path
-from perception.synth import (SceneRenderer, SynthConfig, _build, add_sensor_noise,
-                              fixed_objects, random_objects)
+from perception.synth import (SceneRenderer, SynthConfig, add_sensor_noise,
+                              build_scene_world, fixed_objects, random_objects)
 
 
 @dataclass(frozen=True)
@@ -118,7 +118,7 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
     for i, scene_seed in enumerate(evaluation_seeds(seed, n)):
         rng = np.random.default_rng([scene_seed, 11])
         objects = random_objects(rng, labels, synth, fixed)
-        world = _build(build_world, objects, scene_seed, len(fixed))
+        world = build_scene_world(build_world, objects, scene_seed, len(fixed))
         with SceneRenderer(world, labels, synth) as renderer:
             clean, truth_obj, truth_part = renderer.render_clean(rng)
         path, style, target = _laser_plan(rng, truth_obj, labels, synth, config)

@@ -23,8 +23,8 @@ def make_figure(out, seed: int = 6, weights=None) -> dict:
     from perception.predictor import Predictor
     from perception.seeds import evaluation_seeds
     from perception.spot import SpotStyle, draw_spot, wobble_path
-    from perception.synth import (SceneRenderer, SynthConfig, _build, add_sensor_noise,
-                                  fixed_objects, random_objects)
+    from perception.synth import (SceneRenderer, SynthConfig, add_sensor_noise,
+                                  build_scene_world, fixed_objects, random_objects)
     from robot.world import build_world
 
     predictor = Predictor(weights)
@@ -33,7 +33,7 @@ def make_figure(out, seed: int = 6, weights=None) -> dict:
     scene_seed = evaluation_seeds(seed, 1).start
     rng = np.random.default_rng([scene_seed, 99])
     objects = random_objects(rng, labels, synth, fixed_objects(labels))
-    world = _build(build_world, objects, scene_seed, 1)
+    world = build_scene_world(build_world, objects, scene_seed, 1)
     with SceneRenderer(world, labels, synth) as r:
         clean, truth_obj, _ = r.render_clean(rng)
     # Aim at the two largest visible movable objects, one after the other.

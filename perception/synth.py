@@ -327,7 +327,7 @@ def render_scenes(seeds, labels: LabelSpace, config: SynthConfig = SynthConfig()
     for n, seed in enumerate(seeds):
         rng = np.random.default_rng([int(seed), 7])
         objects = random_objects(rng, labels, config, fixed)
-        world = _build(build_world, objects, int(seed), len(fixed))
+        world = build_scene_world(build_world, objects, int(seed), len(fixed))
         with SceneRenderer(world, labels, config) as renderer:
             for v in range(config.views_per_scene):
                 yield renderer.render_view(rng, seed=int(seed))
@@ -335,7 +335,7 @@ def render_scenes(seeds, labels: LabelSpace, config: SynthConfig = SynthConfig()
             progress(n + 1)
 
 
-def _build(build_world, objects: tuple[str, ...], seed: int, n_fixed: int):
+def build_scene_world(build_world, objects: tuple[str, ...], seed: int, n_fixed: int):
     """Build the world; if the table has no room for them all, drop objects from the end.
 
     (The world builder's placement sampler refuses a crowded table; fewer objects is the
