@@ -56,13 +56,13 @@ class Scenario:
 
 
 # --- configuration: the scenarios the demo offers (the only place here naming objects) -----
-# bottle+mug pourOut: the example. Seed 6 is one on which every link holds with the
-# shipped weights: on other seeds the perception misses the bottle or takes the mug for a cup,
-# or the pose above the mug is out of the arm's reach; `intent demo --seed S` reports which
-# (the rates over seeds are measured in docs/demo.md).
+# bottle+mug pourOut: the example. Seed 2: every link held on it with each of the
+# three sets of perception weights measured (docs/demo.md), with the highest confidences; on
+# other seeds perception may miss the bottle or the mug or take one for another object, or
+# the pose above the mug is out of the arm's reach; `intent demo --seed S` reports which.
 SCENARIOS = {
     "pour": Scenario(attend=("bottle", "mug"), intent="pourOut", others=("remote", "knife"),
-                     seed=6, liquid=(("bottle", 12),)),
+                     seed=2, liquid=(("bottle", 12),)),
 }
 DEFAULT_SCENARIO = "pour"
 CAMERA = "user_view"        # the frames perception sees: the seated user's eyes
