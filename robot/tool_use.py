@@ -360,6 +360,17 @@ class ToolUse:
         point[2] = pts[:, 2].min()
         return u, point
 
+    def _held_onto_surface(self, action: str, obj: str, part: str, target):
+        """The start shared by the stroke actions: their label, the check that the tool is
+        held, and its part brought onto the target's surface. ``(label, failure, frame)``:
+        ``failure`` is a failed :class:`Result` or None, ``frame`` as :meth:`_to_surface`."""
+        label = f"{action} {part}({obj}) → {self._target_name(target)}"
+        failed = self._not_held(action, label, obj)
+        if failed:
+            return label, failed, None
+        failed, frame = self._to_surface(action, label, obj, part, target, CUT_TILT)
+        return label, failed, frame
+
     def _to_surface(self, action: str, label: str, obj: str, part: str, target,
                     tilt: float, raise_by: float = 0.06):
         """Bring the held tool part, tilted ``tilt`` (its end down), above a free spot of the
@@ -473,11 +484,7 @@ class ToolUse:
     # --- cutWith ---------------------------------------------------------------------------
     def cut_with(self, obj: str, part: str, target) -> Result:
         """Stroke the held blade along the target's surface (the table when no target)."""
-        label = f"cutWith {part}({obj}) → {self._target_name(target)}"
-        failed = self._not_held("cutWith", label, obj)
-        if failed:
-            return failed
-        failed, frame = self._to_surface("cutWith", label, obj, part, target, CUT_TILT)
+        label, failed, frame = self._held_onto_surface("cutWith", obj, part, target)
         if failed:
             return failed
         u, rot, _, _ = frame
@@ -496,11 +503,7 @@ class ToolUse:
     # --- brushWith -------------------------------------------------------------------------
     def brush_with(self, obj: str, part: str, target) -> Result:
         """Sweep the held brush's part back and forth on the target (the table by default)."""
-        label = f"brushWith {part}({obj}) → {self._target_name(target)}"
-        failed = self._not_held("brushWith", label, obj)
-        if failed:
-            return failed
-        failed, frame = self._to_surface("brushWith", label, obj, part, target, CUT_TILT)
+        label, failed, frame = self._held_onto_surface("brushWith", obj, part, target)
         if failed:
             return failed
         u, rot, _, _ = frame
@@ -520,11 +523,7 @@ class ToolUse:
     # --- poundWith -------------------------------------------------------------------------
     def pound_with(self, obj: str, part: str, target) -> Result:
         """Strike the target (the table by default) ``BLOWS`` times with the held part."""
-        label = f"poundWith {part}({obj}) → {self._target_name(target)}"
-        failed = self._not_held("poundWith", label, obj)
-        if failed:
-            return failed
-        failed, frame = self._to_surface("poundWith", label, obj, part, target, CUT_TILT)
+        label, failed, frame = self._held_onto_surface("poundWith", obj, part, target)
         if failed:
             return failed
         _, rot, _, contact = frame
