@@ -21,7 +21,7 @@ import math
 from typing import Hashable, Iterable, Mapping
 
 from intent.ds.errors import EvidenceError
-from intent.ds.interval import TOLERANCE, Interval
+from intent.ds.interval import TOLERANCE, Interval, check_unit
 
 
 def _as_set(key, what: str = "a focal set") -> frozenset:
@@ -64,13 +64,7 @@ class MassFunction:
         masses: dict[frozenset, float] = {}
         for key, value in mapping.items():
             focal = _as_set(key)
-            try:
-                mass = float(value)
-            except (TypeError, ValueError):
-                raise EvidenceError(f"mass of {_show(focal)} must be a number, got {value!r}") from None
-            if not math.isfinite(mass) or mass < -TOLERANCE or mass > 1.0 + TOLERANCE:
-                raise EvidenceError(f"mass of {_show(focal)} must be in [0, 1], got {value!r}")
-            mass = min(1.0, max(0.0, mass))
+            mass = check_unit(value, f"mass of {_show(focal)}")
             if mass == 0.0:
                 continue
             if not focal:
