@@ -103,6 +103,8 @@ class SceneRenderer:
         self._floor = [g for g in range(model.ngeom) if model.geom(g).name == "floor"]
         self._table = [g for g in range(model.ngeom)
                        if world.geom_label(g) is None and "/" in model.geom(g).name]
+        from robot.world import work_table
+        self._table_name = work_table().name   # its asset, not a name written here
 
     def close(self) -> None:
         self._renderer.close()
@@ -163,7 +165,7 @@ class SceneRenderer:
         for g in self._floor:
             rgba[g, :3] = _random_colour(rng, v=(0.3, 0.8))
         table_colour = _random_colour(rng, s=(0.0, 0.5), v=(0.4, 0.9))
-        table_geoms = list(self._table) + self._object_geoms.get("table", [])
+        table_geoms = list(self._table) + self._object_geoms.get(self._table_name, [])
         for g in table_geoms:
             if self._geom_part[g] or g in self._table:
                 rgba[g, :3] = table_colour

@@ -115,6 +115,16 @@ def available_objects() -> dict[str, ObjectAsset]:
             for name, path in assets.object_files().items()}
 
 
+def work_table(catalogue: dict[str, ObjectAsset] | None = None) -> ObjectAsset:
+    """The one asset with placement ``fixed``: the work table every world is built on."""
+    catalogue = available_objects() if catalogue is None else catalogue
+    fixed = [a for a in catalogue.values() if a.placement == "fixed"]
+    if len(fixed) != 1:
+        raise RobotError(f"{assets.OBJECTS_DIR}: expected exactly one fixed asset (the work "
+                         f"table), found {len(fixed)}")
+    return fixed[0]
+
+
 @functools.lru_cache(maxsize=None)
 def _load_asset(name: str, path: Path, mtime_ns: int) -> ObjectAsset:
     # Cached per file version: perception builds thousands of worlds.
@@ -191,11 +201,7 @@ def build_world(objects=(), seed: int = 0, arm: bool = True, shadows: bool = Fal
                          f"(have {', '.join(sorted(catalogue))})")
     if len(set(objects)) != len(objects):
         raise RobotError(f"objects listed twice: {', '.join(objects)}")
-    fixed = [a for a in catalogue.values() if a.placement == "fixed"]
-    if len(fixed) != 1:
-        raise RobotError(f"{assets.OBJECTS_DIR}: expected exactly one fixed asset (the work "
-                         f"table), found {len(fixed)}")
-    table = fixed[0]
+    table = work_table(catalogue)
     rng = np.random.default_rng(seed)
 
     movable = [catalogue[o] for o in objects if catalogue[o].placement != "fixed"]
