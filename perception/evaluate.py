@@ -21,7 +21,10 @@ Figures (all over the whole run):
 * ``fps`` — frames / (wall time of ``Perceiver.observe`` over all frames + ``scene()``):
   laser detection, network, instance and dwell, end to end; rendering (the camera) excluded.
 
-Extra figures: ``pointed_accuracy`` (target trials whose scene JSON's first object is the
+Extra figures: ``oracle_hit_rate`` (the same dwell rule fed the true object under the true
+spot centre in every frame: the share of target trials a perfect perceiver would hit, so
+the protocol's own bound — a jerk of the hand can carry the spot off a small object),
+``misses`` (target trials with no selection, or a wrong first object), ``pointed_accuracy`` (target trials whose scene JSON's first object is the
 target), ``false_selection_rate`` (non-target trials in which anything was selected),
 ``spot_detection_rate`` (frames with a drawn spot in view that the detector found within
 3 px), ``per_part_iou``, ``per_object_accuracy``.
@@ -34,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.labels import LabelSpace
+from perception.laser import DwellSelector, object_at
 from perception.seeds import evaluation_seeds
 from perception.spot import SpotStyle, draw_spot, wobble_path
 from perception.synth import (SceneRenderer, SynthConfig, add_sensor_noise,
@@ -111,7 +115,8 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
     fixed = fixed_objects(labels)
     parts_conf = _Confusion(len(labels.parts) + 1)
     votes = []
-    targets = hits = pointed_ok = 0
+    targets = hits = pointed_ok = oracle_hits = 0
+    misses = {"no_selection": 0, "wrong_object": 0}
     negatives = false_sel = 0
     spots_drawn = spots_found = 0
     frames_done, busy = 0, 0.0
@@ -125,6 +130,7 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         perceiver = Perceiver(predictor, dwell_frames=config.dwell_frames,
                               tolerance=config.tolerance, allowed_parts=allowed_parts)
         sigma = float(rng.uniform(0.0, 6.0))
+        oracle = DwellSelector(config.dwell_frames, config.tolerance)
         for t in range(config.frames):
             frame = clean if path is None else draw_spot(clean, tuple(path[t]), style)
             frame = add_sensor_noise(frame, rng, sigma)
@@ -138,11 +144,14 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
                 votes += instance_votes(pred.objects, truth_obj, config.min_object_px)
             if path is not None:
                 x, y = path[t]
+                k = 0
                 if 0 <= x < truth_obj.shape[1] and 0 <= y < truth_obj.shape[0]:
+                    k = object_at(truth_obj, x, y, style.core_radius)
                     spots_drawn += 1
                     s = result.reading.spot
                     if s is not None and np.hypot(s.x - x, s.y - y) <= 3.0:
                         spots_found += 1
+                oracle.update(labels.object_name(k) if k else None)
         t0 = time.perf_counter()
         scene = perceiver.scene()
         busy += time.perf_counter() - t0
@@ -150,6 +159,9 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
             targets += 1
             first = perceiver.attention[0] if perceiver.attention else None
             hits += first == target
+            oracle_hits += bool(oracle.attention) and oracle.attention[0] == target
+            if first != target:
+                misses["no_selection" if first is None else "wrong_object"] += 1
             pointed_ok += bool(scene["objects"]) and scene["objects"][0]["name"] == target
         else:
             negatives += 1
@@ -170,6 +182,8 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         "frames": frames_done,
         "object_instances": len(votes),
         "laser_trials": targets,
+        "oracle_hit_rate": oracle_hits / targets if targets else 0.0,
+        "misses": misses,
         "pointed_accuracy": pointed_ok / targets if targets else 0.0,
         "false_selection_rate": false_sel / negatives if negatives else 0.0,
         "negative_trials": negatives,

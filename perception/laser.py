@@ -28,7 +28,15 @@ trained on rendered frames), else by hand-set rules. A candidate passes the rule
 
 With the verifier a candidate is a spot when its log-odds reach ``verifier_logit``, and the
 frame has two spots ("multiple") when the runner-up is a spot within ``verifier_margin``
-log-odds of the best. With the rules the runner-up must reach ``ambiguity`` of the best
+log-odds of the best.
+
+Tracking (hysteresis). A hand-held spot moves a few pixels between frames, so where it was
+in the last frame is evidence for where it is now: ``detect(image, near=(x, y))`` lowers the
+verifier's threshold to ``track_logit`` for candidates within ``track_px`` of ``near`` (the
+previous frame's spot; :class:`perception.pipeline.Perceiver` passes it). A dim spot on a
+bright or dark surface, found once with confidence, is then kept in the frames where its
+log-odds dip below ``verifier_logit``; elsewhere in the frame the full threshold holds, so a
+highlight far from the spot is not accepted by it. With the rules the runner-up must reach ``ambiguity`` of the best
 top-hat height. docs/perception.md compares the two on rendered scenes.
 
 The answer is a :class:`LaserReading`: ``"none"``, ``"spot"`` or ``"multiple"`` (two spots of
@@ -44,6 +52,7 @@ attention order (SPEC §8).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -94,6 +103,8 @@ class SpotDetector:
     verifier: object = field(default=None, compare=False, repr=False)
     verifier_logit: float = 1.5    # a candidate is a spot at log-odds ≥ this
     verifier_margin: float = 1.0   # a second spot within this many log-odds: "multiple"
+    track_px: float = 8.0          # tracking: candidates this close to the last spot (px) ...
+    track_logit: float = -1.0      # ... are spots at log-odds ≥ this (hysteresis)
     ambiguity: float = 0.75        # rules: a second spot this strong (relative): "multiple"
 
     def candidates(self, image) -> list[tuple[int, int]]:
@@ -125,8 +136,12 @@ class SpotDetector:
         disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k))
         return cv2.morphologyEx(cv2.GaussianBlur(y, (3, 3), 0), cv2.MORPH_TOPHAT, disc)
 
-    def detect(self, image) -> LaserReading:
-        """The laser reading of one frame; raises PerceptionError for an unusable image."""
+    def detect(self, image, near: tuple[float, float] | None = None) -> LaserReading:
+        """The laser reading of one frame; raises PerceptionError for an unusable image.
+
+        ``near``: the spot's (x, y) in the previous frame, if any (tracking hysteresis: see
+        the module docstring; used with the learned verifier only).
+        """
         rgb8 = as_rgb_uint8(image)
         points = self.candidates(rgb8)
         if not points:
@@ -137,7 +152,8 @@ class SpotDetector:
         th = self._tophat(rgb8)
         if self.verifier is not None:
             logits = self.verifier.logits(rgb8, points)
-            kept = [(p, float(lg)) for p, lg in zip(points, logits) if lg >= self.verifier_logit]
+            kept = [(p, float(lg)) for p, lg in zip(points, logits)
+                    if lg >= self._threshold(p, near)]
         else:
             y = rgb.sum(axis=2).astype(np.float32) / 3.0
             kept = []
@@ -160,6 +176,12 @@ class SpotDetector:
         if len(strong) > 1:
             return LaserReading(MULTIPLE, strong)
         return LaserReading(SPOT, (spots[0],))
+
+    def _threshold(self, point, near) -> float:
+        """The verifier threshold of a candidate: lower near the previous frame's spot."""
+        if near is not None and math.hypot(point[0] - near[0], point[1] - near[1]) <= self.track_px:
+            return min(self.track_logit, self.verifier_logit)
+        return self.verifier_logit
 
     def _spot(self, th, chroma, px: int, py: int, strength: float) -> Spot:
         """A kept candidate's sub-pixel centre (top-hat-weighted over 3 px), colour and area."""

@@ -1,7 +1,7 @@
 """Camera frames in, the scene JSON of SPEC §8 out: laser, network, dwell, instances.
 
 Per frame (:meth:`Perceiver.observe`): find the laser spot (:class:`~perception.laser.
-SpotDetector`); if there is exactly one, run the network
+SpotDetector`, told where the last frame's spot was: tracking hysteresis); if there is exactly one, run the network
 (:class:`~perception.predictor.Predictor`) and take the object instance under the spot (:func:`~perception.scene_builder.instance_at`) and feed its name —
 or None for no spot, two spots, or a spot on the background — to the
 :class:`~perception.laser.DwellSelector`. An object's part and object confidences are
@@ -64,6 +64,7 @@ class Perceiver:
         self.allowed_parts = allowed_parts
         self.rules = rules
         self._seen: dict[str, _Running] = {}
+        self._last_spot: tuple[float, float] | None = None   # the tracking hint (laser module)
 
     @property
     def attention(self) -> tuple[str, ...]:
@@ -71,7 +72,8 @@ class Perceiver:
 
     def observe(self, frame) -> FrameResult:
         rgb = as_rgb_uint8(frame, "frame")
-        reading = self.detector.detect(rgb)
+        reading = self.detector.detect(rgb, near=self._last_spot)
+        self._last_spot = None if reading.spot is None else (reading.spot.x, reading.spot.y)
         instance = None
         if reading.spot is not None:   # the network only runs when there is a spot to look under
             s = reading.spot

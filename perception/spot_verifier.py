@@ -10,7 +10,11 @@ drawn spot's position is known:
         → conv 3×3 stride 2 (32) → global mean → linear → logit of "laser spot"
 
 Training examples are the candidates of each training view: positive within 3 px of the
-drawn spot, negative otherwise (positives weighted by the square root of the class ratio). The weights (~40 kB) are
+drawn spot, negative otherwise (positives weighted by the square root of the class ratio).
+A view holds one spot and some twenty highlights, so positives are also drawn afresh:
+``extra_spots`` more spots per view (random style, on a random object pixel — bright rims,
+dark handles, thin blades — each on its own copy of the view), of which only the
+candidate at the new spot is kept, as a positive. The weights (~40 kB) are
 stored as ``spot.pt`` beside the segmentation network's.
 """
 from __future__ import annotations
@@ -88,10 +92,28 @@ class SpotVerifier:
         return 1.0 / (1.0 + np.exp(-self.logits(rgb, points)))
 
 
-def training_patches(images: np.ndarray, spots: np.ndarray, detector) -> tuple[np.ndarray, np.ndarray]:
-    """Candidate patches of every image and their labels (1 = the drawn spot)."""
+def training_patches(images: np.ndarray, spots: np.ndarray, detector, objects=None,
+                     extra_spots: int = 0, rng=None,
+                     spot_core_px: tuple[float, float] = (1.8, 3.2)) -> tuple[np.ndarray, np.ndarray]:
+    """Candidate patches of every image and their labels (1 = the drawn spot), plus the
+    positives of ``extra_spots`` spots drawn per image on its ``objects`` label map's pixels."""
+    from perception.spot import SpotStyle, draw_spot
+
     xs, ys = [], []
-    for img, spot in zip(images, spots):
+    for i, (img, spot) in enumerate(zip(images, spots)):
+        for _ in range(extra_spots if objects is not None else 0):
+            on = np.flatnonzero(objects[i].ravel() > 0)
+            if not len(on):
+                break
+            at = int(rng.choice(on))
+            centre = (at % img.shape[1] + rng.uniform(-0.5, 0.5), at // img.shape[1] + rng.uniform(-0.5, 0.5))
+            copy = draw_spot(img, centre, SpotStyle.random(rng, spot_core_px))
+            pts = np.asarray(detector.candidates(copy), float).reshape(-1, 2)
+            if len(pts):
+                d = np.hypot(pts[:, 0] - centre[0], pts[:, 1] - centre[1])
+                if d.min() <= HIT_PX:
+                    xs.append(patches(copy, [tuple(pts[d.argmin()].astype(int))]))
+                    ys.append(np.ones(1, np.float32))
         pts = detector.candidates(img)
         if not pts:
             continue
@@ -108,14 +130,15 @@ def training_patches(images: np.ndarray, spots: np.ndarray, detector) -> tuple[n
 
 
 def train_verifier(images, spots, detector, epochs: int = 6, seed: int = 0, progress=print,
-                   augment: bool = True) -> tuple[SpotVerifier, dict]:
+                   augment: bool = True, objects=None, extra_spots: int = 0,
+                   spot_core_px: tuple[float, float] = (1.8, 3.2)) -> tuple[SpotVerifier, dict]:
     """Fit the verifier on the candidates of ``images`` (see the module docstring)."""
     import torch
     import torch.nn.functional as F
 
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    X, Y = training_patches(images, spots, detector)
+    X, Y = training_patches(images, spots, detector, objects, extra_spots, rng, spot_core_px)
     n_pos = int(Y.sum())
     if n_pos == 0 or n_pos == len(Y):
         raise PerceptionError(f"{len(images)} training views give {n_pos} laser-spot candidates "
@@ -151,7 +174,7 @@ def train_verifier(images, spots, detector, epochs: int = 6, seed: int = 0, prog
     with torch.inference_mode():
         p = np.concatenate([torch.sigmoid(net(Xu[i:i + 1024].float().div_(127.5).sub_(1))[:, 0]).numpy()
                             for i in range(0, len(Y), 1024)])
-    summary = {"candidates": int(len(Y)), "positives": n_pos, "loss": history,
+    summary = {"candidates": int(len(Y)), "positives": n_pos, "extra_spots": extra_spots, "loss": history,
                "train_recall": float(((p >= 0.5) & (Y > 0)).sum() / n_pos),
                "train_false_positive_rate": float(((p >= 0.5) & (Y == 0)).sum() / (len(Y) - n_pos))}
     return SpotVerifier(net), summary

@@ -4,12 +4,20 @@ Data: ``n`` labelled views rendered by :func:`perception.synth.render_scenes` fr
 training seed range (:mod:`perception.seeds`), laser spots included so the network learns to
 look through them. Each step takes a random ``crop``-sized window of each view (the network
 is fully convolutional, so it runs on whole frames at inference) and flips half of them left
-to right.
+to right. Spots matter most where the network is asked: at inference it only runs on frames
+with a laser spot, and the object under the spot is what the user attends to. So each crop
+gets, with probability ``extra_spot_p``, one more spot (random style, on an object pixel with
+probability ``spot_on_object_p``), and pixels within ``SPOT_LOSS_RADIUS`` of any spot weigh
+``spot_loss_weight`` times more in the loss: the network learns to see the surface through
+the laser's glare, where a plain average over the crop would let it ignore a few hundred
+pixels. (Measured before this: with the laser drawn, the class under the spot was right in
+85 % of frames, against 95 % on the same frames without it.)
 
 Loss: the sum of two pixel-wise cross-entropies, object head and part head, each with class
 weights ``w_c = (f_c / max f)^(−1/2)`` from the class frequencies ``f_c`` of the training
 labels (clipped to [1, 20]), so that thin parts (a knife's blade, a remote's buttons) are
-not drowned by the table and the background.
+not drowned by the table and the background; times the spot weights above, normalised by
+the sum of all pixel weights.
 
 Optimiser: AdamW; learning rate with a 5 % linear warm-up and a cosine decay over the run,
 where the run's progress is the larger of steps done / steps planned and time spent / time
@@ -28,7 +36,12 @@ import numpy as np
 
 from perception.labels import LabelSpace
 from perception.seeds import training_seeds
+from perception.spot import SpotStyle, draw_spot
 from perception.synth import SynthConfig, render_scenes
+
+#: px: the disc about a laser spot whose pixels weigh ``spot_loss_weight`` in the loss (the
+#: core and the bright part of the glow of the largest spots drawn).
+SPOT_LOSS_RADIUS = 8
 
 
 @dataclass(frozen=True)
@@ -43,6 +56,9 @@ class TrainConfig:
     width: int = 12
     crop: tuple[int, int] = (128, 160)
     time_limit_s: float = 1200.0
+    extra_spot_p: float = 0.7       # a crop gets one more laser spot (see the module docstring)
+    spot_on_object_p: float = 0.85  # ... on an object pixel, else anywhere in the crop
+    spot_loss_weight: float = 4.0   # pixel weight near a spot
 
 
 @dataclass
@@ -82,10 +98,17 @@ def class_weights(labels: np.ndarray, n_classes: int) -> np.ndarray:
     return w.astype(np.float32)
 
 
-def _batches(data: Dataset, rng: np.random.Generator, batch: int, crop: tuple[int, int]):
+def _batches(data: Dataset, rng: np.random.Generator, config: TrainConfig,
+             spot_core_px: tuple[float, float]):
+    """Random crops (flipped half the time, with extra spots), their labels and pixel weights."""
+    import cv2
+
     n, h, w = data.objects.shape
-    ch, cw = min(crop[0], h), min(crop[1], w)
+    ch, cw = min(config.crop[0], h), min(config.crop[1], w)
+    batch = config.batch
     order = rng.permutation(n)
+    disc = np.zeros((2 * SPOT_LOSS_RADIUS + 1,) * 2, np.uint8)
+    cv2.circle(disc, (SPOT_LOSS_RADIUS, SPOT_LOSS_RADIUS), SPOT_LOSS_RADIUS, 1, -1)
     for start in range(0, n - batch + 1 if n >= batch else 1, batch):
         idx = order[start:start + batch]
         ys = rng.integers(0, h - ch + 1, len(idx))
@@ -94,13 +117,36 @@ def _batches(data: Dataset, rng: np.random.Generator, batch: int, crop: tuple[in
         img = np.empty((len(idx), ch, cw, 3), np.uint8)
         obj = np.empty((len(idx), ch, cw), np.uint8)
         prt = np.empty((len(idx), ch, cw), np.uint8)
+        near = np.zeros((len(idx), ch, cw), np.uint8)
         for j, (k, y, x, f) in enumerate(zip(idx, ys, xs, flip)):
             sl = (k, slice(y, y + ch), slice(x, x + cw))
             a, b, c = data.images[sl], data.objects[sl], data.parts[sl]
+            centres = []
+            if np.all(np.isfinite(data.spots[k])):
+                centres.append((data.spots[k][0] - x, data.spots[k][1] - y))
+            if rng.random() < config.extra_spot_p:
+                on = np.flatnonzero(b.ravel() > 0) if rng.random() < config.spot_on_object_p else []
+                at = int(rng.choice(on)) if len(on) else int(rng.integers(ch * cw))
+                centre = (at % cw + rng.uniform(-0.5, 0.5), at // cw + rng.uniform(-0.5, 0.5))
+                a = draw_spot(np.ascontiguousarray(a), centre, SpotStyle.random(rng, spot_core_px))
+                centres.append(centre)
+            for cx, cy in centres:
+                if 0 <= cx < cw and 0 <= cy < ch:
+                    near[j, int(cy), int(cx)] = 1
             if f:
-                a, b, c = a[:, ::-1], b[:, ::-1], c[:, ::-1]
+                a, b, c, near[j] = a[:, ::-1], b[:, ::-1], c[:, ::-1], near[j, :, ::-1].copy()
             img[j], obj[j], prt[j] = a, b, c
-        yield img, obj, prt
+        weight = 1.0 + (config.spot_loss_weight - 1.0) * np.stack(
+            [cv2.dilate(m, disc) for m in near]).astype(np.float32)
+        yield img, obj, prt, weight
+
+
+def _weighted_ce(logits, target, class_w, pixel_w):
+    """Cross-entropy weighted per class and per pixel, normalised by the sum of the weights."""
+    import torch.nn.functional as F
+
+    w = class_w[target] * pixel_w
+    return (F.cross_entropy(logits, target, reduction="none") * w).sum() / w.sum()
 
 
 def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
@@ -139,7 +185,8 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
     for epoch in range(config.epochs):
         net.train()
         total, steps = 0.0, 0
-        for img, obj, prt in _batches(data, rng, config.batch, config.crop):
+        spot_core_px = synth.spot_core_px if synth is not None else SynthConfig().spot_core_px
+        for img, obj, prt, weight in _batches(data, rng, config, spot_core_px):
             # Learning rate: linear warm-up over 5 % of the run, then a cosine to 2 % of the
             # peak. "The run" is the step budget or the time budget, whichever is used up
             # first, so a run stopped by the time limit has still annealed.
@@ -150,8 +197,9 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
                 group["lr"] = lr
             x = model_mod.to_tensor(img)
             lo, lp = net(x)
-            loss = (F.cross_entropy(lo, torch.from_numpy(obj).long(), weight=w_obj)
-                    + F.cross_entropy(lp, torch.from_numpy(prt).long(), weight=w_part))
+            pix = torch.from_numpy(weight)
+            loss = (_weighted_ce(lo, torch.from_numpy(obj).long(), w_obj, pix)
+                    + _weighted_ce(lp, torch.from_numpy(prt).long(), w_part, pix))
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()

@@ -18,8 +18,9 @@ def test_perception_eval_json_has_the_spec_keys():
     for key in ("object_accuracy", "part_miou", "laser_hit_rate", "fps", "n"):
         assert key in figures
     assert figures["n"] == 2 and figures["frames"] == 12
-    for key in ("object_accuracy", "part_miou", "laser_hit_rate"):
+    for key in ("object_accuracy", "part_miou", "laser_hit_rate", "oracle_hit_rate"):
         assert 0.0 <= figures[key] <= 1.0
+    assert sum(figures["misses"].values()) <= figures["laser_trials"]
     assert figures["fps"] > 0
     assert figures["seeds"][0] >= 10 ** 9            # the evaluation seed range
 

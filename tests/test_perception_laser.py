@@ -102,3 +102,53 @@ def test_wobble_path_is_seeded_and_stays_near_aim():
     b = wobble_path((50, 60), 30, np.random.default_rng(1))
     assert np.array_equal(a, b)
     assert np.median(np.hypot(a[:, 0] - 50, a[:, 1] - 60)) < 5
+
+
+class _FixedLogits:
+    """A verifier whose log-odds are a function of the candidate's position (decision tests)."""
+
+    def __init__(self, logit_of):
+        self.logit_of = logit_of
+
+    def logits(self, rgb, points):
+        return np.array([self.logit_of(x, y) for x, y in points], float)
+
+
+def test_tracking_keeps_a_dim_spot_near_the_last_one_only():
+    """A candidate below the verifier threshold is a spot near the previous frame's spot
+    (hysteresis), and still not one anywhere else in the frame."""
+    style = SpotStyle("red", 2.5, 4.5, 0.85, 0.8)
+    img = draw_spot(grey(), (60, 50), style)
+    detector = SpotDetector(verifier=_FixedLogits(lambda x, y: 0.0))   # under verifier_logit 1.5
+    assert detector.detect(img).status == "none"
+    near = detector.detect(img, near=(63.0, 54.0))
+    assert near.status == "spot" and np.hypot(near.spot.x - 60, near.spot.y - 50) < 1.5
+    assert detector.detect(img, near=(100.0, 50.0)).status == "none"
+    weak = SpotDetector(verifier=_FixedLogits(lambda x, y: -3.0))      # under track_logit too
+    assert weak.detect(img, near=(60.0, 50.0)).status == "none"
+
+
+def test_perceiver_passes_the_last_spot_as_tracking_hint():
+    """Frame 1 finds a confident spot; in frame 2 the same place scores below the threshold
+    and is kept by tracking; after a frame without a spot the hint is gone."""
+    from perception.labels import LabelSpace
+    from perception.pipeline import Perceiver
+    from perception.predictor import Prediction
+
+    class _Background:
+        """Every pixel background: the spot is on no object (the network is not under test)."""
+        labels = LabelSpace(("mug",), ("holdingPart",))
+
+        def predict(self, rgb):
+            h, w = rgb.shape[:2]
+            return Prediction(np.eye(2, dtype=np.float32)[np.zeros((h, w), int)],
+                              np.eye(2, dtype=np.float32)[np.zeros((h, w), int)])
+
+    style = SpotStyle("green", 2.5, 4.5, 0.85, 0.8)
+    frames = [draw_spot(grey(), (60, 50), style), draw_spot(grey(), (62, 51), style),
+              grey(), draw_spot(grey(), (62, 51), style)]
+    logits = iter([3.0, 0.5, 0.5])   # one candidate per spot frame, none in the blank one
+    perceiver = Perceiver(_Background(),
+                          detector=SpotDetector(verifier=_FixedLogits(lambda x, y: next(logits))))
+    statuses = [perceiver.observe(f).reading.status for f in frames]
+    assert statuses == ["spot", "spot", "none", "none"]

@@ -50,8 +50,11 @@ def run(args) -> int:
         return 0
     print(f"held-out scenes {figures['n']} (seeds {figures['seeds'][0]}..{figures['seeds'][1] - 1}), "
           f"{figures['frames']} frames")
-    for key in ("object_accuracy", "part_miou", "laser_hit_rate", "pointed_accuracy",
+    for key in ("object_accuracy", "part_miou", "laser_hit_rate", "oracle_hit_rate", "pointed_accuracy",
                 "false_selection_rate", "spot_detection_rate", "fps"):
         print(f"  {key:22s} {figures[key]:.3f}")
+    print(f"  laser misses: {figures['misses']['no_selection']} without a selection, "
+          f"{figures['misses']['wrong_object']} with a wrong first object "
+          f"(of {figures['laser_trials']} aimed trials)")
     print("  per part IoU: " + ", ".join(f"{k} {v:.2f}" for k, v in figures["per_part_iou"].items()))
     return 0

@@ -20,6 +20,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--lr", type=float, default=3e-3, help="peak learning rate (default 3e-3)")
     parser.add_argument("--skip-verifier", action="store_true",
                         help="keep the spot verifier already in --out (with --init)")
+    parser.add_argument("--extra-spots", type=int, default=2,
+                        help="spots drawn afresh per view as extra verifier positives (default 2)")
     parser.add_argument("--cache", default=None,
                         help="an .npz to keep the rendered views in (reused if it matches)")
 
@@ -65,7 +67,9 @@ def run(args) -> int:
     else:
         say("training the laser-spot verifier")
         verifier, spot_summary = train_verifier(data.images, data.spots, SpotDetector(),
-                                                seed=args.seed, progress=say)
+                                                seed=args.seed, progress=say,
+                                                objects=data.objects, extra_spots=args.extra_spots,
+                                                spot_core_px=synth.spot_core_px)
         verifier.save(out)
     say("training the segmentation network")
     summary = train(config, labels, data, out, synth=synth, progress=say,

@@ -1,0 +1,61 @@
+"""Training data as the network and the spot verifier see it: extra spots, spot-weighted pixels."""
+import numpy as np
+
+from perception.laser import SpotDetector
+from perception.spot_verifier import training_patches
+from perception.train import SPOT_LOSS_RADIUS, Dataset, TrainConfig, _batches
+
+
+def _dataset(n=4, h=48, w=64):
+    """Grey views with one object (label 1) in the right half and no drawn spot."""
+    images = np.full((n, h, w, 3), 100, np.uint8)
+    objects = np.zeros((n, h, w), np.uint8)
+    objects[:, :, w // 2:] = 1
+    return Dataset(images, objects, objects.copy(), np.full((n, 2), np.nan))
+
+
+def test_batches_draw_an_extra_spot_on_an_object_and_weight_its_pixels():
+    data = _dataset()
+    config = TrainConfig(batch=4, crop=(48, 64), extra_spot_p=1.0, spot_on_object_p=1.0,
+                         spot_loss_weight=4.0)
+    img, obj, prt, weight = next(_batches(data, np.random.default_rng(0), config, (2.0, 2.5)))
+    assert img.shape == (4, 48, 64, 3) and weight.shape == (4, 48, 64)
+    for j in range(4):
+        lit = img[j].astype(int).sum(axis=2) > 3 * 100 + 150          # the spot's core
+        assert lit.any()
+        cy, cx = np.argwhere(lit).mean(axis=0)
+        assert obj[j][int(round(cy)), int(round(cx))] == 1            # centred on the object
+        heavy = weight[j] == 4.0
+        assert set(np.unique(weight[j])) == {1.0, 4.0}
+        ys, xs = np.nonzero(heavy)
+        assert np.hypot(ys - cy, xs - cx).max() <= SPOT_LOSS_RADIUS + 1.5   # a disc about it
+
+
+def test_batches_without_spots_are_plain_crops_with_unit_weights():
+    data = _dataset()
+    config = TrainConfig(batch=4, crop=(32, 32), extra_spot_p=0.0)
+    img, obj, prt, weight = next(_batches(data, np.random.default_rng(1), config, (2.0, 2.5)))
+    assert (img == 100).all() and (weight == 1.0).all()
+
+
+def test_batches_weight_the_views_own_spot_after_crop_and_flip():
+    data = _dataset(n=1)
+    data.spots[0] = (10.0, 20.0)
+    config = TrainConfig(batch=1, crop=(48, 64), extra_spot_p=0.0)
+    flips = set()
+    for seed in range(8):
+        *_, weight = next(_batches(data, np.random.default_rng(seed), config, (2.0, 2.5)))
+        ys, xs = np.nonzero(weight[0] > 1)
+        flips.add(round(float(xs.mean())))
+        assert round(float(ys.mean())) == 20
+    assert flips == {10, 63 - 10}                    # flipped or not, the disc follows the spot
+
+
+def test_verifier_patches_gain_positives_from_extra_spots():
+    data = _dataset(n=3, h=64, w=80)
+    detector = SpotDetector()
+    _, plain = training_patches(data.images, data.spots, detector)
+    _, more = training_patches(data.images, data.spots, detector, data.objects, extra_spots=2,
+                               rng=np.random.default_rng(0), spot_core_px=(2.0, 3.0))
+    assert plain.sum() == 0
+    assert more.sum() == 6 and len(more) == len(plain) + 6
