@@ -66,6 +66,9 @@ BRUSH_SWEEP = 0.06                # m commanded per stroke
 SCOOP_PASS = 0.03                 # m of the scooping part's path inside the cavity
 SCOOP_TILT = math.radians(35)     # scoop's front down: the handle clears the rim
 INSERT_DEPTH = 0.01               # m below the rim
+# m: the held object's tip is its points this close to its lowest one (a flat bottom tilted
+# a few degrees in the grip is still all "tip"; its middle, not its low edge, is aimed)
+TIP_BAND = 0.006
 CONTACT_STEP = 0.003              # m: guarded approach overshoot per call
 
 
@@ -593,6 +596,15 @@ class ToolUse:
             (local[:, 2] < cavity.rim)
 
     # --- insertInTo ------------------------------------------------------------------------
+    @staticmethod
+    def _tip(pts: np.ndarray) -> np.ndarray:
+        """The lowest point of a held object: the middle of the extent (in x, y) of its points
+        within ``TIP_BAND`` of the lowest, at the lowest height."""
+        low = pts[pts[:, 2] < pts[:, 2].min() + TIP_BAND]
+        tip = 0.5 * (low.min(axis=0) + low.max(axis=0))
+        tip[2] = pts[:, 2].min()
+        return tip
+
     def insert_in_to(self, obj: str, part: str | None, target) -> Result:
         """Lower the held object's tip (its lowest point) into the target's cavity."""
         label = f"insertInTo {obj} → {self._target_name(target)}"
@@ -608,8 +620,7 @@ class ToolUse:
         cavity, t_pos, t_rot = frame
         held = frozenset(self._object_geoms(obj))
         pts = self._points(held)
-        tip = pts[pts[:, 2] < pts[:, 2].min() + 0.002].mean(axis=0)
-        tip[2] = pts[:, 2].min()
+        tip = self._tip(pts)
         # Horizontal extent of the held object about its tip: it must fit the cavity.
         width = float(np.max(np.hypot(*(pts[:, :2] - tip[:2]).T)))
         rim = t_pos + t_rot @ [0, 0, cavity.rim]
@@ -639,8 +650,7 @@ class ToolUse:
                                     guard=lambda: self._touching(held, others)
                                     or self.arm.hand_touches(others))
         self.arm.wait(0.3)
-        pts = self._points(held)
-        tip_now = pts[pts[:, 2] < pts[:, 2].min() + 0.002].mean(axis=0)
+        tip_now = self._tip(self._points(held))
         local = t_rot.T @ (tip_now - t_pos)
         below_rim = cavity.rim - float(local[2])
         inside = bool(self._inside_cavity(target, [tip_now])[0])
