@@ -1,7 +1,7 @@
 """Held-out evaluation: object accuracy, part mIoU, laser hit rate, frames per second.
 
 Each evaluation scene (seeds from :func:`perception.seeds.evaluation_seeds`, never used in
-training) is one world and one randomised view, watched for ``frames`` frames while a
+training) is one world (with the Jaco in ``SynthConfig.p_arm`` of them, as in training) and one randomised view, watched for ``frames`` frames while a
 simulated user aims the laser (:func:`perception.spot.wobble_path`):
 
 * with probability ``p_target`` at a random visible object (the *target*), wobbling;
@@ -123,7 +123,8 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
     for i, scene_seed in enumerate(evaluation_seeds(seed, n)):
         rng = np.random.default_rng([scene_seed, 11])
         objects = random_objects(rng, labels, synth, fixed)
-        world = build_scene_world(build_world, objects, scene_seed, len(fixed))
+        arm = bool(rng.random() < synth.p_arm)
+        world = build_scene_world(build_world, objects, scene_seed, len(fixed), arm=arm)
         with SceneRenderer(world, labels, synth) as renderer:
             clean, truth_obj, truth_part = renderer.render_clean(rng)
         path, style, target = _laser_plan(rng, truth_obj, labels, synth, config)

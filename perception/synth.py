@@ -43,6 +43,9 @@ class SynthConfig:
     min_target_px: int = 25         # a visible object covers at least this many pixels
     fovy: tuple[float, float] = (36.0, 48.0)
     spot_core_px: tuple[float, float] = (1.8, 3.2)   # laser core radius range (pixels)
+    # The Jaco (home pose, labelled background) stands in this share of the scenes: the demo's
+    # camera sees it beside the objects, and a network that never saw it names parts of it.
+    p_arm: float = 0.35
 
     @property
     def spot_scale(self) -> float:
@@ -329,7 +332,8 @@ def render_scenes(seeds, labels: LabelSpace, config: SynthConfig = SynthConfig()
     for n, seed in enumerate(seeds):
         rng = np.random.default_rng([int(seed), 7])
         objects = random_objects(rng, labels, config, fixed)
-        world = build_scene_world(build_world, objects, int(seed), len(fixed))
+        arm = bool(rng.random() < config.p_arm)
+        world = build_scene_world(build_world, objects, int(seed), len(fixed), arm=arm)
         with SceneRenderer(world, labels, config) as renderer:
             for v in range(config.views_per_scene):
                 yield renderer.render_view(rng, seed=int(seed))
@@ -337,8 +341,10 @@ def render_scenes(seeds, labels: LabelSpace, config: SynthConfig = SynthConfig()
             progress(n + 1)
 
 
-def build_scene_world(build_world, objects: tuple[str, ...], seed: int, n_fixed: int):
-    """Build the world; if the table has no room for them all, drop objects from the end.
+def build_scene_world(build_world, objects: tuple[str, ...], seed: int, n_fixed: int,
+                      arm: bool = False):
+    """Build the world (with the Jaco if ``arm``); if the table has no room for them all,
+    drop objects from the end.
 
     (The world builder's placement sampler refuses a crowded table; fewer objects is the
     deterministic answer, so a seed still names exactly one scene.)
@@ -347,7 +353,7 @@ def build_scene_world(build_world, objects: tuple[str, ...], seed: int, n_fixed:
 
     while True:
         try:
-            return build_world(objects, seed=seed, arm=False)
+            return build_world(objects, seed=seed, arm=arm)
         except RobotError:
             if len(objects) <= n_fixed + 1:
                 raise

@@ -93,3 +93,30 @@ def test_laser_frames_aim_at_each_target_in_turn(labels):
         assert labels.object_name(int(objects[y, x])) == target
     with pytest.raises(PerceptionError, match="knife"):
         laser_frames(world, ["knife"], labels=labels, config=config)
+
+
+def test_scenes_with_the_arm_label_it_background(labels):
+    """A share of the scenes holds the Jaco (the demo's camera sees it); its pixels are
+    background, and the objects keep their labels."""
+    import mujoco
+
+    from perception.synth import build_scene_world
+    from robot.world import ARM_PREFIX, build_world
+
+    with_arm = SynthConfig(height=64, width=80, views_per_scene=1, p_arm=1.0)
+    world = build_scene_world(build_world, ("table", "mug"), 3, 1, arm=True)
+    assert world.arm
+    with SceneRenderer(world, labels, with_arm) as renderer:
+        rgb, objects, parts = renderer.render_as_built()
+        seg = renderer._renderer
+        seg.enable_segmentation_rendering()
+        seg.update_scene(world.data, with_arm.camera)
+        ids = seg.render()[..., 0]
+        seg.disable_segmentation_rendering()
+    names = [mujoco.mj_id2name(world.model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+             for g in range(world.model.ngeom)]
+    arm_geoms = [g for g, name in enumerate(names) if name.startswith(ARM_PREFIX)]
+    on_arm = np.isin(ids, arm_geoms)
+    assert on_arm.any() and (objects[on_arm] == 0).all() and (parts[on_arm] == 0).all()
+    assert {labels.object_index(o) for o in ("table", "mug")} <= set(np.unique(objects))
+    assert all(v.rgb.shape == (64, 80, 3) for v in render_scenes([5], labels, with_arm))
