@@ -52,6 +52,22 @@ POUR_TILTS_OPEN = tuple(math.radians(a) for a in (108, 102))
 POUR_FRACTION = 0.6
 POUR_HEIGHT = 0.09                # m from the mouth down to the target's rim
 POUR_HOLD = 4.0                   # s at most at full tilt, until the drops have run out
+POUR_HAND_REACH = 0.12            # m from the TCP: the hand's geoms (fingers, palm)
+# m the carried container's bottom clears the target's top by (it may swing in the grip)
+POUR_CLEAR = 0.06
+# rad in any joint: a bigger step than this is a jump to another IK branch, not a correction
+POUR_JUMP = 0.6
+# The planned tilt runs open-loop only this far (no liquid leaves yet); from here the pour is
+# servoed on the container's measured pose: a friction grip lets it turn in the hand, so
+# the lip drifts by centimetres, more than a narrow mouth forgives.
+POUR_SERVO_FROM = math.radians(70)
+POUR_SERVO_STEP = math.radians(5)  # at most this much more tilt per correction: less slip
+POUR_SERVO_TOL = 0.003            # m of lip error left uncorrected
+POUR_SERVO_TRIES = 20             # corrections on the way to full tilt
+POUR_HOLD_CHECK = 0.2             # s between corrections while the drops run out
+# Drops leave over the lip and land this far beyond it along the pour heading (measured:
+# 3-8 mm): the lip is aimed this far short of the target's axis.
+STREAM_LEAD = 0.006               # m
 CUT_STROKE = 0.05                 # m
 CUT_LENGTH = 0.08                 # m commanded stroke
 CUT_TILT = math.radians(8)        # blade end down: the edge, not the handle, meets the surface
@@ -241,19 +257,31 @@ class ToolUse:
         hand_y /= np.linalg.norm(hand_y)
         toward_base = -goal[:2] / np.linalg.norm(goal[:2])
         if self._round(obj):
-            options = [(_rot([0, 0, 1.0], k * math.pi / 4), 0) for k in range(8)]
+            options = [(_rot([0, 0, 1.0], k * math.pi / 4), 0, 1) for k in range(8)]
         else:
-            # Not round (a mug's handle): no turning about the vertical; tip about the
-            # hand's x axis first, about its y axis (the weaker grip) as a fallback.
+            # Not round (a mug's handle): no turning about the vertical but a half turn;
+            # tip either way about the hand's x axis first, about its y axis (the weaker
+            # grip) as a fallback.
             hand_x = self.arm.tcp_pose()[1][:, 0].copy()
             hand_x[2] = 0.0
             hand_x /= np.linalg.norm(hand_x)
-            options = [(np.eye(3), 0), (_rot([0, 0, 1.0], math.pi), 0),
-                       (np.eye(3), 1), (_rot([0, 0, 1.0], math.pi), 1)]
+            options = [(turn, weak, sign) for weak in (0, 1) for sign in (1, -1)
+                       for turn in (np.eye(3), _rot([0, 0, 1.0], math.pi))]
+        # What sticks out of a container (a mug's handle, and the hand on it) must not be
+        # on the side it tips to: tipped past horizontal it would hang below the lip, into
+        # the target. Headings towards it come last.
+        side = self._points(self._object_geoms(obj)).mean(axis=0) - s_pos
+        side[2] = 0.0
+        side = side / np.linalg.norm(side) if np.linalg.norm(side) > 0.005 else np.zeros(3)
+
+        def tipping(option):        # the side the lip tips to, on the object as it is now
+            _, weak, sign = option
+            return sign * (hand_x if weak else hand_y)
+
         def heading(option):
-            turn, weak = option
-            return turn @ (hand_x if weak else hand_y)
-        options.sort(key=lambda o: (o[1], -float(heading(o)[:2] @ toward_base)))
+            return option[0] @ tipping(option)
+        options.sort(key=lambda o: (float(tipping(o) @ side) > 0.3, o[1],
+                                    -float(heading(o)[:2] @ toward_base)))
         reason, chosen = None, None
         height_of = float(mouth[2] - s_pos[2])     # mouth above the object's base
         # Start heights of the lip: high enough that the container's base clears the
@@ -264,6 +292,15 @@ class ToolUse:
         tilts = POUR_TILTS if s_cav.solid else POUR_TILTS_OPEN
         attempts = [(top, o, lift) for top in tilts for o in options
                     for lift in dict.fromkeys(lifts)]
+        # The held object and the hand (robot geoms near the TCP) at full tilt must clear
+        # the target's top: what hangs below the lip (a mug's handle when it cannot tip
+        # away from it) raises the pour.
+        tcp_now = self.arm.tcp_pose()[0]
+        hand = [g for g in self.arm.robot_geoms
+                if np.linalg.norm(self.data.geom_xpos[g] - tcp_now) < POUR_HAND_REACH]
+        carried = self._points(list(self._object_geoms(obj)) + hand)
+        target_top = float(self._points(self._object_geoms(tobj))[:, 2].max())
+        base_goal = goal
         for top, option, lift in attempts:
             turn = option[0]
             d = heading(option)
@@ -271,6 +308,9 @@ class ToolUse:
             # The liquid leaves over the lip, the rim point on the side it tips to: that is
             # the point brought over the target's axis (its place now, before the turn ψ).
             lip = mouth + s_cav.radius * (turn.T @ d)
+            full = _rot(axis, top) @ turn
+            lowest = float(np.min((base_goal + (carried - lip) @ full.T)[:, 2]))
+            goal = base_goal + [0, 0, max(0.0, target_top + POUR_CLEAR - lowest)]
             # Start beside the target, upright, lip set back by the two containers' radii.
             back = t_cav.radius + s_cav.radius + 0.05
             start = goal - back * d + [0, 0, lift]
@@ -285,40 +325,45 @@ class ToolUse:
             if isinstance(plan, str):
                 reason = reason or plan
                 continue
-            chosen = (d, axis, plan, lip)
+            chosen = (d, axis, plan, top, angles, poses[0], goal)
             break
         if chosen is None:
             return Result("pourWith", False, reason)
-        d, axis, plan, lip = chosen
-        mouth_local = s_rot.T @ (lip - s_pos)
+        d, axis, plan, top, angles, start_pose, goal = chosen
         max_tilt = [0.0]
         over = [False]
         t_axis_xy = t_pos[:2]
+        aim = goal - STREAM_LEAD * d
 
         def watch():
-            r = self.data.xmat[s_body].reshape(3, 3)
-            tilt = math.acos(float(np.clip(r[2, 2], -1, 1)))
+            tilt, m = self._lip(s_body, s_cav)
             if tilt > max_tilt[0]:
                 max_tilt[0] = tilt
-            if tilt >= POUR_ANGLE:
-                m = self.data.xpos[s_body] + r @ mouth_local
-                if np.hypot(*(m[:2] - t_axis_xy)) < footprint:
-                    over[0] = True
+            if tilt >= POUR_ANGLE and np.hypot(*(m[:2] - t_axis_xy)) < footprint:
+                over[0] = True
         self.arm.step_hooks.append(watch)
         try:
-            # Carried gently: frictionless drops slosh out of an open container at the arm's
-            # full joint speed.
-            motion = self.arm.move_joints(plan[0], speed_scale=0.5)
+            motion = self._carry_over(obj, tobj, start_pose, plan[0])
             if motion.ok:
-                # One continuous tilt: a friction grip creeps under a held load, so the
-                # turn does not stop at every way-point.
-                motion = self._sweep(plan)
+                # One continuous tilt up to where the liquid would start to leave: a friction
+                # grip creeps under a held load, so the turn does not stop at every way-point.
+                ahead = [q for q, ang in zip(plan[1:], angles) if ang <= POUR_SERVO_FROM]
+                motion = self._sweep(plan[:1] + ahead)
+            # Servoed from the measured pose whatever the open-loop part left (a residual
+            # joint error included).
+            self._servo_pour(s_body, s_cav, axis, aim, top, POUR_SERVO_TRIES)
             waited = 0.0
             while waited < POUR_HOLD and liquid is not None and liquid.inside(self.world, obj):
-                self.arm.wait(0.1)
-                waited += 0.1
+                self.arm.wait(POUR_HOLD_CHECK)
+                waited += POUR_HOLD_CHECK
+                self._servo_pour(s_body, s_cav, axis, aim, top, 1)
             self.arm.wait(0.5 if liquid is not None else POUR_HOLD)
-            self._sweep(plan[::-1][:len(plan) // 2 + 1])
+            # Tilt back halfway about the lip (what still drips, drips into the target).
+            lip_now = self._lip(s_body, s_cav)[1]
+            back = self.arm.solve_ik(*self._tcp_for(lip_now, lip_now, _rot(axis, -0.5 * top)),
+                                     q_start=self.arm.q, restarts=0)
+            self._sweep([back] if back is not None else plan[::-1][:len(plan) // 2 + 1],
+                        scale=0.4)
         finally:
             self.arm.step_hooks.remove(watch)
         self.arm.wait(0.5)
@@ -343,6 +388,63 @@ class ToolUse:
         if not motion.ok:       # the check above is what counts; say the arm lagged
             what += f" ({motion.reason})"
         return Result("pourWith", ok, f"{label}: {what}", details)
+
+    def _carry_over(self, obj: str, tobj: str, start_pose, q_start):
+        """Carry the held ``obj`` upright to the pour's start (``start_pose`` = (name, tcp
+        position, rotation), joints ``q_start``) without sweeping it through the target: up
+        in a line until its lowest point clears the target's top by ``POUR_CLEAR``, a free
+        move to above the start at that height, down in a line to the start. Carried gently:
+        frictionless drops slosh out of an open container at the arm's full joint speed."""
+        held = self._points(self._object_geoms(obj))
+        clear = float(self._points(self._object_geoms(tobj))[:, 2].max()) + POUR_CLEAR
+        pos, rot = self.arm.tcp_pose()
+        rise = max(0.0, clear - float(held[:, 2].min()))
+        if rise > 0:
+            motion = self.arm.move_line(pos + [0, 0, rise], rot, speed=0.08, what="lift clear")
+            if not motion.ok:
+                return motion
+        _, start, start_rot = start_pose
+        low_at_start = float(held[:, 2].min()) + (start[2] - pos[2])
+        above = start + [0, 0, max(0.0, clear - low_at_start)]
+        q = self.arm.solve_ik(above, start_rot, q_start=q_start, restarts=0)
+        if q is None or np.max(np.abs(q - q_start)) > POUR_JUMP:
+            return self.arm.move_joints(q_start, speed_scale=0.5)
+        motion = self.arm.move_joints(q, speed_scale=0.5)
+        if motion.ok and above[2] > start[2] + 1e-3:
+            motion = self.arm.move_line(start, start_rot, speed=0.06, what="pour start")
+        return motion
+
+    def _lip(self, body: int, cavity: L.Cavity) -> tuple[float, np.ndarray]:
+        """(tilt, lip) of a container now: the angle of its axis from the vertical and its
+        lowest rim point (where liquid leaves; the rim's middle when upright)."""
+        r = self.data.xmat[body].reshape(3, 3)
+        up = r[:, 2]
+        centre = self.data.xpos[body] + r @ [0, 0, cavity.rim]
+        down = np.array([0.0, 0.0, -1.0]) + up[2] * up      # −z within the rim's plane
+        norm = float(np.linalg.norm(down))
+        lip = centre + (cavity.radius * down / norm if norm > 1e-6 else 0.0)
+        return math.acos(float(np.clip(up[2], -1, 1))), lip
+
+    def _servo_pour(self, body: int, cavity: L.Cavity, axis, aim, top: float,
+                    tries: int) -> None:
+        """Bring the held container's measured lip to ``aim`` and its tilt towards ``top``
+        in small corrections (each planned from the pose measured now); a correction the
+        arm cannot reach is halved, then dropped."""
+        for _ in range(tries):
+            tilt, lip = self._lip(body, cavity)
+            more = float(np.clip(top - tilt, 0.0, POUR_SERVO_STEP))
+            if more < math.radians(1) and np.linalg.norm(lip - aim) < POUR_SERVO_TOL:
+                return
+            q = None
+            for turn in (more, 0.5 * more, 0.0):
+                pos, rot = self._tcp_for(lip, aim, _rot(axis, turn))
+                q = self.arm.solve_ik(pos, rot, q_start=self.arm.q, restarts=0)
+                if q is not None and np.max(np.abs(q - self.arm.q)) < POUR_JUMP:
+                    break
+                q = None
+            if q is None:
+                return
+            self._sweep([q], scale=0.5)
 
     # --- tools on a surface: the shared approach -------------------------------------------
     def _tool_frame(self, obj: str, part: str) -> tuple[np.ndarray, np.ndarray]:
