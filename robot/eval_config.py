@@ -111,7 +111,8 @@ TOOL_USE = {
     "brushWith": (("toothbrush", "brushingPart", None, {}),
                   ("toothbrush", "brushingPart", ("table", "supportingPart"), {})),
     "scoopWith": (("scoop", "scoopingPart", None, {}),
-                  ("scoop", "scoopingPart", ("table", "supportingPart"), {})),
+                  ("scoop", "scoopingPart", ("table", "supportingPart"), {}),
+                  ("scoop", "scoopingPart", ("bowl", "containingPart"), {"bowl": 12})),
     "insertInTo": (("bottle", None, ("mug", "containingPart"), {}),
                    ("bottle", None, ("bowl", "containingPart"), {})),
 }

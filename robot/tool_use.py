@@ -80,7 +80,20 @@ BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
 SCOOP_PASS = 0.03                 # m of the scooping part's path inside the cavity
-SCOOP_TILT = math.radians(35)     # scoop's front down: the handle clears the rim
+# Dipped front-down this far the scoop's open top faces its heading: drawn forward along
+# the floor it gathers what it meets over its front edge (the handle rises clear of the rim).
+SCOOP_DIP = math.radians(90)
+SCOOP_GAP = 0.0005                # m between the dipped scoop's lowest point and the floor: its front edge meets a drop below the middle and lifts it
+SCOOP_MARGIN = 0.006              # m kept from the container's wall
+# m its front edge stops short of the far wall: less than a drop's diameter, so what it
+# pushes there jams and climbs over the edge
+SCOOP_PRESS = 0.002
+SCOOP_SWEEP = 0.015               # m of draw along the floor at the least
+SCOOP_ENTRY = 0.01                # m: it comes down the last this much on a 45° slant
+# Front-down tilt it is carried out at: what it holds rests against its front wall, and the
+# handle rises clear of the near rim.
+SCOOP_CARRY = math.radians(35)
+SCOOP_RISE = 0.02                 # m it rises while turning up: the handle clears the near rim
 INSERT_DEPTH = 0.01               # m below the rim
 # m: the held object's tip is its points this close to its lowest one (a flat bottom tilted
 # a few degrees in the grip is still all "tip"; its middle, not its low edge, is aimed)
@@ -783,43 +796,79 @@ class ToolUse:
         if isinstance(frame, str):
             return self._scoop_surface(label, obj, part, target)
         cavity, t_pos, t_rot = frame
-        u, point = self._tool_frame(obj, part)
+        u, _ = self._tool_frame(obj, part)
         pts0 = self._points(self.world.part_geoms(obj, part))
-        half = 0.5 * (np.max(pts0 @ u) - np.min(pts0 @ u))     # half the scoop's length
-        centre = t_pos + t_rot @ [0, 0, cavity.floor]
+        c0 = pts0.mean(axis=0)                   # the part's middle: the point placed
+        axis_pt = t_pos + t_rot @ [0, 0, cavity.floor]
+        floor_z = float(axis_pt[2])
         rim_z = float((t_pos + t_rot @ [0, 0, cavity.rim])[2])
-        # Does the part fit the opening at all? Its footprint about its own centre, with
-        # the length foreshortened by the tilt, against the cavity's radius.
-        c0 = pts0.mean(axis=0)
-        along = (pts0 - c0) @ u * math.cos(SCOOP_TILT)
-        across = (pts0 - c0) @ np.cross([0.0, 0.0, 1.0], u)
-        corner = float(np.max(np.hypot(along, across)))
-        if corner >= cavity.radius:
+        depth = rim_z - floor_z
+
+        def extents(rot, d):
+            """(lead, trail, half width, lowest) of the part turned by ``rot`` about c0."""
+            rel = (pts0 - c0) @ rot.T
+            across = np.cross([0.0, 0.0, 1.0], d)
+            return (float(np.max(rel @ d)), float(np.min(rel @ d)),
+                    float(np.max(np.abs(rel @ across))), float(np.min(rel[:, 2])))
+        # Does the part fit the opening, dipped? Its width against the cavity, and its
+        # length along the heading against the chord it sweeps.
+        lead, trail, half_w, _ = extents(_rot(np.cross([0.0, 0.0, 1.0], u), SCOOP_DIP), u)
+        chord = math.sqrt(max(cavity.radius ** 2 - half_w ** 2, 0.0)) - SCOOP_MARGIN
+        sweep = 2 * chord + SCOOP_MARGIN - SCOOP_PRESS - (lead - trail)
+        if half_w >= cavity.radius - SCOOP_MARGIN or sweep < SCOOP_SWEEP:
             return Result("scoopWith", False,
-                          f"{label}: {part} does not fit the opening of {target[0]} (it "
-                          f"reaches {corner * 100:.1f} cm from its centre, the cavity's radius "
-                          f"is {cavity.radius * 100:.1f} cm)", {"corner": corner})
-        # Enter a little short of the centre, tilted front-down so the handle clears the
-        # near rim, draw forward until the front nears the far wall.
-        reach = max(0.0, cavity.radius - half * math.cos(SCOOP_TILT) - 0.006)
-        enter_off, leave_off = -0.01, min(reach, 0.02)
-        depth = 0.006 + half * math.sin(SCOOP_TILT)     # the front's lowest corner 6 mm up
-        radial = math.atan2(centre[1], centre[0])
+                          f"{label}: {part} does not fit the opening of {target[0]} (dipped "
+                          f"it is {(lead - trail) * 100:.1f} cm long and "
+                          f"{2 * half_w * 100:.1f} cm wide, the cavity's radius is "
+                          f"{cavity.radius * 100:.1f} cm)",
+                          {"length": lead - trail, "width": 2 * half_w})
+        # Drawn towards what the container holds (it lands on the free floor), else radially.
+        radial = math.atan2(axis_pt[1], axis_pt[0])
+        contents = [lq.positions(self.data) for lq in self.liquids.values()]
+        contents = np.vstack(contents) if contents else np.zeros((0, 3))
+        contents = contents[self._inside_cavity(target, contents)] if len(contents) else contents
+        if len(contents):
+            towards = contents.mean(axis=0)[:2] - axis_pt[:2]
+            if np.linalg.norm(towards) > 0.005:
+                radial = math.atan2(towards[1], towards[0])
         heading_now = math.atan2(u[1], u[0])
         reason, chosen = None, None
         for k in (0, 1, -1, 2, -2, 3, -3, 4):
             heading = radial + k * math.pi / 4
             turn = _rot([0, 0, 1.0], heading - heading_now)
             d = np.array([math.cos(heading), math.sin(heading), 0.0])
-            tilt = _rot(np.cross([0.0, 0.0, 1.0], d), SCOOP_TILT) @ turn
-            low = centre + [0, 0, depth]
-            poses = [("above the container", *self._tcp_for(point, low + enter_off * d
-                                                            + [0, 0, rim_z - low[2] + 0.06], tilt)),
-                     ("scoop start", *self._tcp_for(point, low + enter_off * d, tilt)),
-                     ("scoop end", *self._tcp_for(point, low + leave_off * d, tilt)),
-                     ("level", *self._tcp_for(point, low + leave_off * d + [0, 0, 0.01], turn)),
-                     ("lift out", *self._tcp_for(point, low + leave_off * d
-                                                 + [0, 0, rim_z - low[2] + 0.08], turn))]
+            tip_axis = np.cross([0.0, 0.0, 1.0], d)
+            dip = _rot(tip_axis, SCOOP_DIP) @ turn
+            lead, trail, _, low = extents(dip, d)
+            # The dipped part's open side faces the heading: its trailing edge starts at one
+            # end of the chord, low over the floor; drawn forward, it pushes the contents
+            # to the far wall, where its leading edge stops.
+            z_dip = floor_z + SCOOP_GAP - low
+            start = axis_pt + (-chord - trail) * d
+            end = axis_pt + (chord + SCOOP_MARGIN - SCOOP_PRESS - lead) * d
+            start[2] = end[2] = z_dip
+            # It comes down onto the contents on a slant, forward: an edge pressed straight
+            # down onto a frictionless drop's top only pins it; from behind it rolls it on.
+            high = start + [0, 0, SCOOP_ENTRY]
+            low_pt = start + SCOOP_ENTRY * d
+            # Then it turns up about its trailing bottom corner (its front edge rises, what
+            # it gathered rolls back into it), to the carrying tilt, and rises out.
+            rel = (pts0 - c0) @ dip.T
+            corner = rel[(rel @ d < trail + 0.002) & (rel[:, 2] < low + 0.003)]
+            edge_rel = corner.mean(axis=0) if len(corner) else rel[np.argmin(rel[:, 2])]
+            edge_now = c0 + dip.T @ edge_rel
+            edge_end = end + edge_rel
+            poses = [("above the container",
+                      *self._tcp_for(c0, high + [0, 0, depth + 0.04], dip)),
+                     ("scoop start", *self._tcp_for(c0, high, dip)),
+                     ("on the floor", *self._tcp_for(c0, low_pt, dip)),
+                     ("scoop end", *self._tcp_for(c0, end, dip))]
+            for f in (0.33, 0.67, 1.0):
+                ang = SCOOP_DIP + f * (SCOOP_CARRY - SCOOP_DIP)
+                poses.append((f"turn up {math.degrees(ang):.0f} deg",
+                              *self._tcp_for(edge_now, edge_end + [0, 0, f * SCOOP_RISE],
+                                             _rot(tip_axis, ang) @ turn)))
+            poses.append(("lift out", poses[-1][1] + [0, 0, depth + 0.06], poses[-1][2]))
             plan = self.prim._plan([p for p in poses], label, free=())
             if plan is None:
                 chosen = (d, poses)
@@ -852,13 +901,21 @@ class ToolUse:
                                             what="into the container",
                                             guard=lambda: self.arm.hand_touches(others))
             if motion.ok and not motion.stopped_by_guard:
-                motion = self.arm.move_line(poses[2][1], poses[2][2], speed=0.03,
+                motion = self.arm.move_line(poses[2][1], poses[2][2], speed=0.02,
+                                            what="onto the floor")
+                motion = self.arm.move_line(poses[3][1], poses[3][2], speed=0.03,
                                             what="through the contents")
-                q_level = self.arm.solve_ik(poses[3][1], poses[3][2], q_start=self.arm.q)
-                if q_level is not None:
-                    self._sweep([q_level], scale=0.4)
-                motion = self.arm.move_line(poses[4][1], poses[4][2], speed=0.05,
+                qs, q = [], self.arm.q
+                for pose in poses[4:7]:
+                    q = None if q is None else self.arm.solve_ik(pose[1], pose[2], q_start=q,
+                                                                 restarts=0)
+                    qs.append(q)
+                if q is not None:
+                    self._sweep(qs, scale=0.3)
+                motion = self.arm.move_line(poses[7][1], poses[7][2], speed=0.05,
                                             what="lift out")
+                if not motion.ok and not motion.stopped_by_guard:    # no straight line up
+                    motion = self.arm.move_to(poses[7][1], poses[7][2], what="lift out")
         finally:
             self.arm.step_hooks.remove(hook)
         self.arm.wait(0.5)

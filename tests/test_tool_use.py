@@ -150,6 +150,23 @@ def test_scoop_slides_on_the_table():
     assert max(result.details["strokes_m"]) >= T.SCOOP_PASS
 
 
+def test_scoop_into_the_bowl_carries_drops_out():
+    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=2, liquid={"bowl": 12})
+    result = use.run("scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    assert result.success, result.reason
+    assert result.details["passed_m"] >= T.SCOOP_PASS and result.details["carried"] >= 1
+    assert liquids["bowl"].inside(world, "bowl") == 12 - result.details["carried"]
+
+
+def test_pour_from_the_mug_into_the_bottle_mouth():
+    world, _, _, use, liquids = held(("bottle", "mug"), "mug", seed=0, liquid={"mug": 12})
+    result = use.run("pourWith", "mug", "containingPart", ("bottle", "containingPart"))
+    assert result.success, result.reason
+    assert result.details["landed"] >= T.POUR_FRACTION * 12
+    assert liquids["mug"].inside(world, "bottle") == result.details["landed"]
+    assert result.details["max_tilt_deg"] >= math.degrees(T.POUR_ANGLE)
+
+
 def test_insert_puts_the_bottle_tip_into_the_mug():
     _, _, prims, use, _ = held(("bottle", "mug"), "bottle", seed=0)
     result = use.run("insertInTo", "bottle", None, ("mug", "containingPart"))
