@@ -6,7 +6,9 @@
    liquid drops in the container a pour would empty: ``robot.liquid``), seeded placements;
 2. **laser** — the seated user dwells the laser on one object, or on two one after the
    other; the camera frames of the user's view are rendered offscreen with the spot drawn
-   (``perception.synth.laser_frames``);
+   (``perception.synth.laser_frames``). When the robot's display shows other objects than
+   the ones pointed at (or none), the user points again, up to ``attempts`` times, with a
+   new wobble of the hand: every attempt is in the summary;
 3. **perception** — the shipped networks find the spot, the object under it and its parts,
    and the dwell selector gives the objects in attention order: the SPEC §8 scene JSON
    (``perception.pipeline.Perceiver``). Nothing is read from the simulator's labels here;
@@ -71,6 +73,7 @@ CAMERA = "user_view"        # the frames perception sees: the seated user's eyes
 # user's own view the arm hides the objects and leaves the picture at the top.
 EXEC_VIEW = (0.12, 1.0, 160.0, -30.0)
 FRAMES_PER_TARGET = 8       # laser frames per pointed object (dwell needs 5, at 10 fps)
+POINT_ATTEMPTS = 3          # times the user points before giving up (the robot showed wrong objects)
 VIDEO_EVERY_S = 0.4         # simulated seconds between GIF frames
 VIDEO_SIZE = (216, 288)     # GIF frame height, width
 STEP_IMAGE_SIZE = (360, 480)
@@ -88,6 +91,7 @@ class DemoConfig:
     answers: TextIO | None = None          # --interactive: where the y/n lines come from
     say: Callable[[str], None] = print     # --interactive: where the prompts go
     frames_per_target: int = FRAMES_PER_TARGET
+    attempts: int = POINT_ATTEMPTS         # pointing attempts (a new one when perception is wrong)
     weights: str | Path | None = None      # perception weights folder (None: the shipped ones)
     logic: str | Path | None = None
     profile: str | Path | None = None      # the user's profile: habits persist across runs
@@ -165,14 +169,15 @@ class Perception:
         return len(self.frames) / self.seconds if self.seconds > 0 else float("nan")
 
 
-def perceive(world, scenario: Scenario, config: DemoConfig, rulebase) -> Perception:
-    """Render the user's laser dwelling on each pointed object and perceive the frames."""
+def perceive(world, scenario: Scenario, config: DemoConfig, rulebase, attempt: int = 0) -> Perception:
+    """Render the user's laser dwelling on each pointed object (a new wobble per
+    ``attempt``) and perceive the frames."""
     from perception import synth
     from perception.pipeline import Perceiver
     from perception.predictor import Predictor
 
     frames = synth.laser_frames(world, list(scenario.attend), seed=scenario.seed,
-                                frames_per_target=config.frames_per_target)
+                                frames_per_target=config.frames_per_target, attempt=attempt)
     perceiver = Perceiver(Predictor(config.weights, threads=config.threads),
                           allowed_parts=rulebase.default_parts)
     log, selected_at, seconds = [], {}, 0.0
@@ -334,6 +339,8 @@ def run_demo(config: DemoConfig | None = None) -> dict:
     config = config or DemoConfig()
     if config.frames_per_target < 1:
         raise IntentError(f"--frames {config.frames_per_target}: must be at least 1")
+    if config.attempts < 1:
+        raise IntentError(f"--attempts {config.attempts}: must be at least 1")
     started = time.perf_counter()
     # A new user (no profile) learns in memory with Eq. 2 from the class prior; a profile
     # brings its own learner and keeps what this run's yes teaches.
@@ -355,9 +362,14 @@ def run_demo(config: DemoConfig | None = None) -> dict:
     timing["world_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    seen = perceive(world, scenario, config, rulebase)
+    attempts = []          # what the robot showed after each pointing
+    for attempt in range(config.attempts):
+        seen = perceive(world, scenario, config, rulebase, attempt)
+        detected = tuple(o["name"] for o in seen.scene["objects"])
+        attempts.append(list(detected))
+        if detected == scenario.attend:
+            break
     timing["perception_s"] = time.perf_counter() - t
-    detected = tuple(o["name"] for o in seen.scene["objects"])
     perception_ok = detected == scenario.attend
 
     t = time.perf_counter()
@@ -407,7 +419,7 @@ def run_demo(config: DemoConfig | None = None) -> dict:
                  "intent": None if config.interactive else scenario.intent,
                  "answers": asked.answers, "proposals": len(asked.answers),
                  "learned": asked.learned},
-        "perception": {"ok": perception_ok, "detected": list(detected),
+        "perception": {"ok": perception_ok, "detected": list(detected), "attempts": attempts,
                        "frames": len(seen.frames), "fps": round(seen.fps, 1),
                        "log": seen.log},
         "unsure": asked.unsure,
@@ -566,6 +578,9 @@ def describe(summary: dict) -> str:
                  + (f"; liquid in {', '.join(world['liquid'])}" if world["liquid"] else ""))
     lines.append(f"the user points the laser at {' then '.join(user['pointed_at'])}")
     p = summary["perception"]
+    for k, seen in enumerate(p["attempts"][:-1], start=1):
+        lines.append(f"pointing {k}: the robot showed {'+'.join(seen) or 'nothing'}; "
+                     f"the user points again")
     lines.append(f"perception ({p['frames']} frames, {p['fps']} fps): "
                  + ("; ".join(f"{o['name']} {o['confidence']:.2f} ("
                               + ", ".join(f"{k} {v:.2f}" for k, v in o.get("parts", {}).items())

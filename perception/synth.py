@@ -262,18 +262,19 @@ def place_spot(view: View, rng: np.random.Generator, labels: LabelSpace, config:
 
 def laser_frames(world, targets, seed: int = 0, frames_per_target: int = 8,
                  labels: LabelSpace | None = None, config: SynthConfig = SynthConfig(),
-                 randomise: bool = False) -> list[np.ndarray]:
+                 randomise: bool = False, attempt: int = 0) -> list[np.ndarray]:
     """Camera frames of ``world`` while a user dwells the laser on each of ``targets`` in turn.
 
     For a demo or an experiment on a world built elsewhere (e.g. with the arm): the view is
     rendered once (the world's own colours and camera unless ``randomise``), then each target
     gets ``frames_per_target`` frames of a wobbling spot aimed at the centre of its visible
-    mask. A target that is not visible raises PerceptionError naming it.
+    mask. A target that is not visible raises PerceptionError naming it. ``attempt`` > 0
+    is the user pointing again: the same view, another wobble of the hand.
     """
     from intent.errors import PerceptionError
 
     labels = labels or LabelSpace.from_world_assets()
-    rng = np.random.default_rng([int(seed), 23])
+    rng = np.random.default_rng([int(seed), 23] + ([int(attempt)] if attempt else []))
     with SceneRenderer(world, labels, config) as renderer:
         if randomise:
             clean, objects, _ = renderer.render_clean(rng)

@@ -76,7 +76,7 @@ def test_the_simulated_user_accepts_only_its_wish_on_what_it_pointed_at():
 
 def _perceived(names):
     """A perception stage that 'saw' ``names`` (the real one needs the weights)."""
-    def perceive(world, scenario, config, rulebase):
+    def perceive(world, scenario, config, rulebase, attempt=0):
         scene = {"objects": [{"name": n, "confidence": 0.9} for n in names]}
         return D.Perception(scene, [], [], {}, 0.0)
     return perceive
@@ -93,6 +93,29 @@ def test_a_perception_mistake_is_reported_and_nothing_runs(monkeypatch):
     text = D.describe(summary)      # the account printed without --json says so too
     assert "NOT what the user pointed at" in text
     assert text.splitlines()[-1].startswith("success: False — perception selected")
+
+
+def test_the_user_points_again_when_the_robot_shows_other_objects(monkeypatch):
+    """Wrong objects, then nothing, then the right one: three pointings, each recorded; with
+    one attempt allowed the first mistake ends the run."""
+    seen = iter([("cup",), (), ("mug",)])
+    calls = []
+
+    def perceive(world, scenario, config, rulebase, attempt=0):
+        calls.append(attempt)
+        return _perceived(next(seen))(world, scenario, config, rulebase)
+
+    monkeypatch.setattr(D, "perceive", perceive)
+    summary = D.run_demo(D.DemoConfig(attend=("mug",), intent="pourIn", others=()))
+    assert calls == [0, 1, 2]
+    assert summary["perception"]["attempts"] == [["cup"], [], ["mug"]]
+    assert summary["perception"]["ok"] and summary["accepted"]["task"] == "pourIn"
+    assert "the robot showed cup; the user points again" in D.describe(summary)
+    seen = iter([("cup",)])
+    calls.clear()
+    once = D.run_demo(D.DemoConfig(attend=("mug",), intent="pourIn", others=(), attempts=1))
+    assert calls == [0] and once["perception"]["attempts"] == [["cup"]]
+    assert once["success"] is False and once["failure"].startswith("perception selected cup")
 
 
 def test_nothing_selected_is_a_failure_not_an_error(monkeypatch):
@@ -147,7 +170,7 @@ def test_a_failed_step_is_reported_and_success_is_false(monkeypatch):
 def test_an_object_seen_without_parts_ends_the_run_cleanly(monkeypatch):
     # Perception may find an object but none of its parts ("parts": {}); whatever the
     # engine makes of that, the demo reports a failed run instead of stopping with an error.
-    def perceive(world, scenario, config, rulebase):
+    def perceive(world, scenario, config, rulebase, attempt=0):
         return D.Perception({"objects": [{"name": "switch", "confidence": 0.4, "parts": {}}]},
                             [], [], {}, 0.0)
     monkeypatch.setattr(D, "perceive", perceive)

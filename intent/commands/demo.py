@@ -34,6 +34,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="world placements and laser wobble (default: the scenario's)")
     parser.add_argument("--frames", type=int, default=None, metavar="N",
                         help="laser frames per pointed object (default: 8; the dwell needs 5)")
+    parser.add_argument("--attempts", type=int, default=None, metavar="N",
+                        help="times the user points again when the robot shows other objects "
+                             "than the ones pointed at (default: 3; 1 = no second try)")
     parser.add_argument("--weights", metavar="DIR", default=None,
                         help="perception weights folder (default: the shipped ones)")
     parser.add_argument("--profile", metavar="P", default=None,
@@ -69,13 +72,14 @@ def run(args) -> int:
             raise IntentError(f"cannot import {package}: (re)install the package with its "
                               f"extras (pip install -e '.[all]')") from None
 
-    from intent.demo import FRAMES_PER_TARGET, DemoConfig, describe, run_demo, spec_summary
+    from intent.demo import FRAMES_PER_TARGET, POINT_ATTEMPTS, DemoConfig, describe, run_demo, spec_summary
 
     # Under --json stdout carries the JSON only: an interactive person's prompts go to stderr.
     say = (lambda line: print(line, file=sys.stderr)) if args.json else print
     config = DemoConfig(attend=args.objects, intent=args.intent, others=args.others,
                         seed=args.seed, interactive=args.interactive, say=say,
                         frames_per_target=FRAMES_PER_TARGET if args.frames is None else args.frames,
+                        attempts=POINT_ATTEMPTS if args.attempts is None else args.attempts,
                         weights=args.weights, logic=args.logic, profile=args.profile,
                         out=Path(args.out) if args.out else None, video=not args.no_video)
     summary = run_demo(config)
