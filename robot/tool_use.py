@@ -95,6 +95,9 @@ SCOOP_ENTRY = 0.01                # m: it comes down the last this much on a 45Â
 SCOOP_CARRY = math.radians(35)
 SCOOP_RISE = 0.02                 # m it rises while turning up: the handle clears the near rim
 INSERT_DEPTH = 0.01               # m below the rim
+INSERT_RETRIES = 3                # times it backs off a rim and tries again
+INSERT_SHIFT = 0.003              # m it moves away from where the rim touched
+INSERT_BACK = 0.01                # m it rises before trying again
 # m: the held object's tip is its points this close to its lowest one (a flat bottom tilted
 # a few degrees in the grip is still all "tip"; its middle, not its low edge, is aimed)
 TIP_BAND = 0.006
@@ -761,9 +764,34 @@ class ToolUse:
         # Down into the opening; stop if the object lands on anything but the cavity's floor
         # or the hand touches something (a rim hit is reported, not forced).
         others = frozenset(range(self.model.ngeom)) - held - self.arm.robot_geoms - floor
+        def touched():
+            return self._touching(held, others) or self.arm.hand_touches(others)
         motion = self.arm.move_line(goal_tcp, rot, speed=0.03, what="into the opening",
-                                    guard=lambda: self._touching(held, others)
-                                    or self.arm.hand_touches(others))
+                                    guard=touched)
+        # A rim met on the way down: back up, shift away from where it touched, try again
+        # (a peg finding its hole; the opening leaves millimetres to spare).
+        rim_geoms = frozenset(target_geoms) - floor
+        for _ in range(INSERT_RETRIES):
+            if not motion.stopped_by_guard:
+                break
+            where = [c.pos.copy() for c in self.data.contact[: self.data.ncon]
+                     if (c.geom1 in held and c.geom2 in rim_geoms)
+                     or (c.geom2 in held and c.geom1 in rim_geoms)]
+            if not where:
+                break
+            away = self._tip(self._points(held)) - np.mean(where, axis=0)
+            away[2] = 0.0
+            if np.linalg.norm(away) < 1e-6:
+                break
+            shift = INSERT_SHIFT * away / np.linalg.norm(away)
+            pos_now, _ = self.arm.tcp_pose()
+            back = self.arm.move_line(pos_now + shift + [0, 0, INSERT_BACK], rot, speed=0.03,
+                                      what="back off the rim")
+            if not back.ok:
+                break
+            goal_tcp = goal_tcp + shift
+            motion = self.arm.move_line(goal_tcp, rot, speed=0.03, what="into the opening",
+                                        guard=touched)
         self.arm.wait(0.3)
         tip_now = self._tip(self._points(held))
         local = t_rot.T @ (tip_now - t_pos)
