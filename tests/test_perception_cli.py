@@ -50,3 +50,25 @@ def test_train_perception_smoke(tmp_path):
 
     predictor = Predictor(tmp_path, threads=1)
     assert predictor.labels.objects == tuple(json.loads((tmp_path / "model.json").read_text())["objects"])
+
+
+def test_train_perception_skip_network_retrains_only_the_verifier(tmp_path):
+    """--skip-network leaves the network's weights byte for byte and records the new
+    verifier in model.json, keeping the earlier record under "replaced"."""
+    import shutil
+
+    for name in ("model.pt", "model.json"):
+        shutil.copy(DEFAULT_WEIGHTS / name, tmp_path / name)
+    before = (tmp_path / "model.pt").read_bytes()
+    out = intent("train-perception", "--n", "6", "--skip-network", "--verifier-epochs", "1",
+                 "--out", str(tmp_path), "--json")
+    assert out.returncode == 0, out.stderr
+    summary = json.loads(out.stdout)
+    assert summary["spot_verifier"]["positives"] > 0 and (tmp_path / "spot.pt").is_file()
+    assert (tmp_path / "model.pt").read_bytes() == before
+    record = json.loads((tmp_path / "model.json").read_text())["training"]["spot_verifier"]
+    assert record["candidates"] == summary["spot_verifier"]["candidates"]
+    assert record["replaced"] == json.loads(
+        (DEFAULT_WEIGHTS / "model.json").read_text())["training"]["spot_verifier"]
+    both = intent("train-perception", "--skip-network", "--skip-verifier", "--out", str(tmp_path))
+    assert both.returncode == 2 and "nothing to train" in both.stderr

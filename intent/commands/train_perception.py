@@ -20,6 +20,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--lr", type=float, default=3e-3, help="peak learning rate (default 3e-3)")
     parser.add_argument("--skip-verifier", action="store_true",
                         help="keep the spot verifier already in --out (with --init)")
+    parser.add_argument("--skip-network", action="store_true",
+                        help="train the spot verifier only (the network already in --out stays)")
+    parser.add_argument("--verifier-epochs", type=int, default=6,
+                        help="passes of the spot verifier over its patches (default 6)")
     parser.add_argument("--extra-spots", type=int, default=2,
                         help="spots drawn afresh per view as extra verifier positives (default 2)")
     parser.add_argument("--cache", default=None,
@@ -40,6 +44,8 @@ def run(args) -> int:
 
     if args.epochs < 1:
         raise PerceptionError(f"--epochs {args.epochs}: must be ≥ 1")
+    if args.skip_network and args.skip_verifier:
+        raise PerceptionError("--skip-network with --skip-verifier: nothing to train")
     if args.threads < 1:
         raise PerceptionError(f"--threads {args.threads}: must be ≥ 1")
 
@@ -68,9 +74,18 @@ def run(args) -> int:
         say("training the laser-spot verifier")
         verifier, spot_summary = train_verifier(data.images, data.spots, SpotDetector(),
                                                 seed=args.seed, progress=say,
+                                                epochs=args.verifier_epochs,
                                                 objects=data.objects, extra_spots=args.extra_spots,
                                                 spot_core_px=synth.spot_core_px)
         verifier.save(out)
+    if args.skip_network:
+        _record_verifier(out, spot_summary)
+        if args.json:
+            print(json.dumps({"spot_verifier": spot_summary, "out": str(out)}))
+        else:
+            print(f"trained the spot verifier (recall {spot_summary['train_recall']:.3f}, false "
+                  f"positives {spot_summary['train_false_positive_rate']:.4f}); weights in {out}")
+        return 0
     say("training the segmentation network")
     summary = train(config, labels, data, out, synth=synth, progress=say,
                     extra={"spot_verifier": spot_summary}, init=args.init)
@@ -82,3 +97,25 @@ def run(args) -> int:
         print(f"trained {len(summary['history'])} epoch(s) in {summary['seconds']} s, "
               f"final loss {last.get('loss', float('nan')):.4f}; weights in {summary['out']}")
     return 0
+
+
+def _record_verifier(out, spot_summary: dict) -> None:
+    """Write the new verifier's training record into the network's model.json in ``out``
+    (the earlier verifier's record is kept under ``replaced``), so the folder's record
+    describes the weights it holds."""
+    import json
+    from pathlib import Path
+
+    from perception.model import META_FILE
+
+    path = Path(out) / META_FILE
+    if not path.is_file():
+        return
+    meta = json.loads(path.read_text())
+    training = meta.setdefault("training", {}) or {}
+    old = training.get("spot_verifier")
+    training["spot_verifier"] = {**spot_summary, **({"replaced": old} if old else {})}
+    meta["training"] = training
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(meta, indent=1) + "\n")
+    tmp.replace(path)
