@@ -85,10 +85,15 @@ SCOOP_PASS = 0.03                 # m of the scooping part's path inside the cav
 SCOOP_DIP = math.radians(90)
 SCOOP_GAP = 0.0005                # m between the dipped scoop's lowest point and the floor: its front edge meets a drop below the middle and lifts it
 SCOOP_MARGIN = 0.006              # m kept from the container's wall
-# m its front edge stops short of the far wall: less than a drop's diameter, so what it
-# pushes there jams and climbs over the edge
-SCOOP_PRESS = 0.002
+# m its front edge's corners are driven past the far wall: a 4 cm straight edge in an 8 cm
+# round bowl stands 5 mm off the wall in its middle when its corners touch, which lets drops
+# sit outside it; pressed (the bowl and the grip give), the middle closes in and what is
+# pushed there jams onto the edge (2 mm short of the wall: 1/4 carried out, this: 7/10)
+SCOOP_PRESS = -0.007
 SCOOP_SWEEP = 0.015               # m of draw along the floor at the least
+# m above the rim the free (joint-space, unchecked on the way) move ends, before the
+# straight line down into the container
+SCOOP_ABOVE = 0.04
 SCOOP_ENTRY = 0.01                # m: it comes down the last this much on a 45° slant
 # Front-down tilt it is carried out at: what it holds rests against its front wall, and the
 # handle rises clear of the near rim.
@@ -887,7 +892,7 @@ class ToolUse:
             edge_now = c0 + dip.T @ edge_rel
             edge_end = end + edge_rel
             poses = [("above the container",
-                      *self._tcp_for(c0, high + [0, 0, depth + 0.04], dip)),
+                      *self._tcp_for(c0, high + [0, 0, depth + SCOOP_ABOVE], dip)),
                      ("scoop start", *self._tcp_for(c0, high, dip)),
                      ("on the floor", *self._tcp_for(c0, low_pt, dip)),
                      ("scoop end", *self._tcp_for(c0, end, dip))]
@@ -925,6 +930,11 @@ class ToolUse:
         try:
             motion = self.arm.move_to(poses[0][1], poses[0][2], what="above the container")
             if motion.ok:
+                # The dip may have turned the scoop in the grip: the rest of the path is
+                # shifted by where its part's middle is now against where it was meant to be.
+                miss = (high + [0, 0, depth + SCOOP_ABOVE]) - \
+                    self._points(self.world.part_geoms(obj, part)).mean(axis=0)
+                poses = poses[:1] + [(n, p + miss, r) for n, p, r in poses[1:]]
                 motion = self.arm.move_line(poses[1][1], poses[1][2], speed=0.05,
                                             what="into the container",
                                             guard=lambda: self.arm.hand_touches(others))

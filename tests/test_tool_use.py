@@ -150,8 +150,9 @@ def test_scoop_slides_on_the_table():
     assert max(result.details["strokes_m"]) >= T.SCOOP_PASS
 
 
-def test_scoop_into_the_bowl_carries_drops_out():
-    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=2, liquid={"bowl": 12})
+@pytest.mark.parametrize("seed", [2, 11])
+def test_scoop_into_the_bowl_carries_drops_out(seed):
+    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=seed, liquid={"bowl": 12})
     result = use.run("scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
     assert result.success, result.reason
     assert result.details["passed_m"] >= T.SCOOP_PASS and result.details["carried"] >= 1
