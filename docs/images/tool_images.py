@@ -1,6 +1,6 @@
 """Pictures of the tool-use actions for docs/robot.md ("Tool use").
 
-PYTHONPATH=. MUJOCO_GL=egl .venv/bin/python docs/images/tool_images.py docs/images
+PYTHONPATH=. MUJOCO_GL=egl .venv/bin/python docs/images/tool_images.py docs/images [NAME ...]
 """
 import sys
 from pathlib import Path
@@ -29,10 +29,15 @@ SCENES = {
                          "scoop"),
     "tool_insert_bottle_mug": (("bottle", "mug"), {}, 0, "bottle", "insertInTo", None,
                                ("mug", "containingPart"), None, "mug"),
+    "tool_scoop_bowl": (("scoop", "bowl"), {"bowl": 12}, 2, "scoop", "scoopWith",
+                        "scoopingPart", ("bowl", "containingPart"), None, "scoop"),
 }
 
 
-VIEW = {"tool_pour_bottle_mug": (0.55, 250.0, -8.0), "tool_cut_knife_table": (0.55, 135.0, -12.0),
+# name: (distance, azimuth, elevation[, height of the look-at point above the focus])
+VIEW = {"tool_pour_bottle_mug": (0.7, 250.0, -8.0, 0.16),
+        "tool_scoop_bowl": (0.35, 200.0, -45.0, -0.02),
+        "tool_cut_knife_table": (0.55, 135.0, -12.0),
         "tool_insert_bottle_mug": (0.6, 250.0, -15.0),
         "tool_pound_hammer": (0.5, 120.0, -8.0), "tool_brush_toothbrush": (0.5, 120.0, -8.0),
         "tool_scoop_table": (0.5, 120.0, -8.0)}
@@ -40,16 +45,19 @@ VIEW = {"tool_pour_bottle_mug": (0.55, 250.0, -8.0), "tool_cut_knife_table": (0.
 
 def shot(world, renderer, focus, name=""):
     cam = mujoco.MjvCamera()
-    cam.lookat[:] = world.data.xpos[world.object_body(focus)] + [0, 0, 0.08]
-    cam.distance, cam.azimuth, cam.elevation = VIEW.get(name, (0.7, 200.0, -22.0))
+    view = VIEW.get(name, (0.7, 200.0, -22.0))
+    cam.lookat[:] = world.data.xpos[world.object_body(focus)] + [0, 0, (view + (0.08,))[3]]
+    cam.distance, cam.azimuth, cam.elevation = view[:3]
     renderer.update_scene(world.data, camera=cam)
     return renderer.render()
 
 
-def main(out):
+def main(out, names=()):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     for name, (objects, liquid, seed, tool, action, part, target, at, focus) in SCENES.items():
+        if names and name not in names:
+            continue
         world, liquids = L.build_world(objects, liquid=liquid, seed=seed)
         arm = Arm(world, seed=seed)
         prims = Primitives(arm)
@@ -60,7 +68,7 @@ def main(out):
         start = world.data.time
         if at is not None:
             def hook():
-                pouring = liquids and liquids[tool].inside(world, tool) <= 8
+                pouring = tool in liquids and liquids[tool].inside(world, tool) <= 8
                 if "img" not in frame and (world.data.time - start >= at if not liquids
                                            else pouring):
                     frame["img"] = shot(world, renderer, focus, name)
@@ -74,4 +82,4 @@ def main(out):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], sys.argv[2:])
