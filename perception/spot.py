@@ -87,3 +87,18 @@ def wobble_path(aim: tuple[float, float], n: int, rng: np.random.Generator,
             step += rng.normal(0.0, jerk_sigma, 2)
         p = p + step
     return path
+
+
+def random_centre(labels: np.ndarray, rng: np.random.Generator,
+                  on_object: bool = True) -> tuple[float, float] | None:
+    """A sub-pixel spot centre (x, y) on a random pixel of the ``H×W`` label map: one with a
+    label > 0 when ``on_object`` (None if there is none), else any pixel."""
+    h, w = labels.shape
+    if on_object:
+        on = np.flatnonzero(labels.ravel() > 0)
+        if not len(on):
+            return None
+        at = int(rng.choice(on))
+    else:
+        at = int(rng.integers(h * w))
+    return (at % w + rng.uniform(-0.5, 0.5), at // w + rng.uniform(-0.5, 0.5))

@@ -97,16 +97,14 @@ def training_patches(images: np.ndarray, spots: np.ndarray, detector, objects=No
                      spot_core_px: tuple[float, float] = (1.8, 3.2)) -> tuple[np.ndarray, np.ndarray]:
     """Candidate patches of every image and their labels (1 = the drawn spot), plus the
     positives of ``extra_spots`` spots drawn per image on its ``objects`` label map's pixels."""
-    from perception.spot import SpotStyle, draw_spot
+    from perception.spot import SpotStyle, draw_spot, random_centre
 
     xs, ys = [], []
     for i, (img, spot) in enumerate(zip(images, spots)):
         for _ in range(extra_spots if objects is not None else 0):
-            on = np.flatnonzero(objects[i].ravel() > 0)
-            if not len(on):
+            centre = random_centre(objects[i], rng)
+            if centre is None:
                 break
-            at = int(rng.choice(on))
-            centre = (at % img.shape[1] + rng.uniform(-0.5, 0.5), at // img.shape[1] + rng.uniform(-0.5, 0.5))
             copy = draw_spot(img, centre, SpotStyle.random(rng, spot_core_px))
             pts = np.asarray(detector.candidates(copy), float).reshape(-1, 2)
             if len(pts):

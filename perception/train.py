@@ -36,7 +36,7 @@ import numpy as np
 
 from perception.labels import LabelSpace
 from perception.seeds import training_seeds
-from perception.spot import SpotStyle, draw_spot
+from perception.spot import SpotStyle, draw_spot, random_centre
 from perception.synth import SynthConfig, render_scenes
 
 #: px: the disc about a laser spot whose pixels weigh ``spot_loss_weight`` in the loss (the
@@ -125,9 +125,8 @@ def _batches(data: Dataset, rng: np.random.Generator, config: TrainConfig,
             if np.all(np.isfinite(data.spots[k])):
                 centres.append((data.spots[k][0] - x, data.spots[k][1] - y))
             if rng.random() < config.extra_spot_p:
-                on = np.flatnonzero(b.ravel() > 0) if rng.random() < config.spot_on_object_p else []
-                at = int(rng.choice(on)) if len(on) else int(rng.integers(ch * cw))
-                centre = (at % cw + rng.uniform(-0.5, 0.5), at // cw + rng.uniform(-0.5, 0.5))
+                centre = (random_centre(b, rng) if rng.random() < config.spot_on_object_p
+                          else None) or random_centre(b, rng, on_object=False)
                 a = draw_spot(np.ascontiguousarray(a), centre, SpotStyle.random(rng, spot_core_px))
                 centres.append(centre)
             for cx, cy in centres:

@@ -59,3 +59,17 @@ def test_verifier_patches_gain_positives_from_extra_spots():
                                rng=np.random.default_rng(0), spot_core_px=(2.0, 3.0))
     assert plain.sum() == 0
     assert more.sum() == 6 and len(more) == len(plain) + 6
+
+
+def test_random_centre_lands_on_the_object_or_anywhere():
+    from perception.spot import random_centre
+
+    labels = np.zeros((20, 30), np.uint8)
+    rng = np.random.default_rng(3)
+    assert random_centre(labels, rng) is None                  # no object pixel
+    x, y = random_centre(labels, rng, on_object=False)
+    assert -0.5 <= x < 30.5 and -0.5 <= y < 20.5
+    labels[5, 7] = 2
+    for _ in range(5):
+        x, y = random_centre(labels, rng)
+        assert round(x) == 7 and round(y) == 5
