@@ -106,10 +106,19 @@ def save(net: PartSegNet, meta: ModelMeta, directory) -> Path:
     tmp = directory / (WEIGHTS_FILE + ".tmp")
     torch.save(state, tmp)
     tmp.replace(directory / WEIGHTS_FILE)
+    save_meta(meta, directory)
+    return directory
+
+
+def save_meta(meta: ModelMeta, directory) -> Path:
+    """Write the meta JSON (class names, training record) into ``directory``, atomically."""
+    path = Path(directory) / META_FILE
     meta_d = asdict(meta)
     meta_d["input_hw"] = list(meta.input_hw)
-    (directory / META_FILE).write_text(json.dumps(meta_d, indent=2) + "\n")
-    return directory
+    tmp = path.with_name(META_FILE + ".tmp")
+    tmp.write_text(json.dumps(meta_d, indent=2) + "\n")
+    tmp.replace(path)
+    return path
 
 
 def load(directory) -> tuple[PartSegNet, ModelMeta]:
@@ -119,18 +128,7 @@ def load(directory) -> tuple[PartSegNet, ModelMeta]:
     if not meta_path.is_file() or not weights_path.is_file():
         raise PerceptionError(f"{directory}: no trained perception model "
                               f"(need {META_FILE} and {WEIGHTS_FILE}; run `intent train-perception`)")
-    try:
-        d = json.loads(meta_path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise PerceptionError(f"{meta_path}: unreadable model meta ({exc})") from exc
-    if not isinstance(d, dict) or d.get("version") != META_VERSION:
-        raise PerceptionError(f"{meta_path}: not a version-{META_VERSION} perception model meta")
-    for key in ("objects", "parts"):
-        if not isinstance(d.get(key), list) or not all(isinstance(n, str) for n in d[key]):
-            raise PerceptionError(f"{meta_path}: field '{key}' must be a list of names")
-    meta = ModelMeta(objects=d["objects"], parts=d["parts"],
-                     input_hw=tuple(d.get("input_hw", (128, 160))), width=int(d.get("width", 16)),
-                     training=d.get("training", {}))
+    meta = load_meta(directory)
     net = build(meta)
     try:
         state = torch.load(weights_path, map_location="cpu", weights_only=True)
@@ -140,3 +138,20 @@ def load(directory) -> tuple[PartSegNet, ModelMeta]:
         raise PerceptionError(f"{weights_path}: weights do not match {META_FILE} ({exc})") from exc
     net.eval()
     return net, meta
+
+
+def load_meta(directory) -> ModelMeta:
+    """Read and check the meta JSON in ``directory``; PerceptionError if unreadable."""
+    meta_path = Path(directory) / META_FILE
+    try:
+        d = json.loads(meta_path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise PerceptionError(f"{meta_path}: unreadable model meta ({exc})") from exc
+    if not isinstance(d, dict) or d.get("version") != META_VERSION:
+        raise PerceptionError(f"{meta_path}: not a version-{META_VERSION} perception model meta")
+    for key in ("objects", "parts"):
+        if not isinstance(d.get(key), list) or not all(isinstance(n, str) for n in d[key]):
+            raise PerceptionError(f"{meta_path}: field '{key}' must be a list of names")
+    return ModelMeta(objects=d["objects"], parts=d["parts"],
+                     input_hw=tuple(d.get("input_hw", (128, 160))), width=int(d.get("width", 16)),
+                     training=d.get("training", {}))

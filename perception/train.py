@@ -181,10 +181,10 @@ def train(config: TrainConfig, labels: LabelSpace, data: Dataset, out_dir,
     step = 0
     history = []
     stopped_early = False
+    spot_core_px = (synth or SynthConfig()).spot_core_px
     for epoch in range(config.epochs):
         net.train()
         total, steps = 0.0, 0
-        spot_core_px = synth.spot_core_px if synth is not None else SynthConfig().spot_core_px
         for img, obj, prt, weight in _batches(data, rng, config, spot_core_px):
             # Learning rate: linear warm-up over 5 % of the run, then a cosine to 2 % of the
             # peak. "The run" is the step budget or the time budget, whichever is used up

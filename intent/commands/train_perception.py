@@ -103,19 +103,15 @@ def _record_verifier(out, spot_summary: dict) -> None:
     """Write the new verifier's training record into the network's model.json in ``out``
     (the earlier verifier's record is kept under ``replaced``), so the folder's record
     describes the weights it holds."""
-    import json
     from pathlib import Path
 
-    from perception.model import META_FILE
+    from perception.model import META_FILE, load_meta, save_meta
 
-    path = Path(out) / META_FILE
-    if not path.is_file():
+    if not (Path(out) / META_FILE).is_file():
         return
-    meta = json.loads(path.read_text())
-    training = meta.setdefault("training", {}) or {}
+    meta = load_meta(out)
+    training = meta.training or {}
     old = training.get("spot_verifier")
     training["spot_verifier"] = {**spot_summary, **({"replaced": old} if old else {})}
-    meta["training"] = training
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(meta, indent=1) + "\n")
-    tmp.replace(path)
+    meta.training = training
+    save_meta(meta, out)
