@@ -358,20 +358,22 @@ def reproduction_s(ctx: BenchContext) -> float:
 
 def run(names=None, logic=None, quick: bool = False, seed: int = 0,
         progress: Callable[[str], None] | None = None) -> dict:
-    """Run the named measurements (None: all) and return ``{name: value}``."""
-    ctx = BenchContext(logic=logic, quick=quick, seed=seed)
+    """Run the named measurements (None: all) and return ``{name: value}``; the scratch folder
+    is removed afterwards."""
     known = [n for n, _ in MEASUREMENTS]
     for n in names or ():
         if n not in known:
             from intent.errors import IntentError
             raise IntentError(f"bench: unknown measurement {n!r} (known: {', '.join(known)})")
     results = {}
-    for name, fn in MEASUREMENTS:
-        if names and name not in names:
-            continue
-        if progress:
-            progress(name)
-        results[name] = fn(ctx)
+    with tempfile.TemporaryDirectory(prefix="intent-bench-") as scratch:
+        ctx = BenchContext(logic=logic, quick=quick, seed=seed, scratch=Path(scratch))
+        for name, fn in MEASUREMENTS:
+            if names and name not in names:
+                continue
+            if progress:
+                progress(name)
+            results[name] = fn(ctx)
     return results
 
 

@@ -2,7 +2,7 @@
 from intent import bench
 
 
-def test_update_rerank_measurement_runs_warm(monkeypatch):
+def test_update_rerank_measurement_runs_warm(monkeypatch, tmp_path):
     from intent.engine import Engine
     compiles = []
     original = Engine._compile
@@ -12,5 +12,5 @@ def test_update_rerank_measurement_runs_warm(monkeypatch):
     assert set(result) == {"update_rerank_ms"}
     assert result["update_rerank_ms"] > 0.0
     # Only the flagship choice and the Reasoner's first rank compile; 30 yeses compile nothing.
-    flagship_scans = len(bench.BenchContext().rulebase.objects)
+    flagship_scans = len(bench.BenchContext(scratch=tmp_path).rulebase.objects)
     assert len(compiles) <= flagship_scans + 1
