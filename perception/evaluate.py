@@ -24,6 +24,9 @@ Figures (all over the whole run):
 Extra figures: ``oracle_hit_rate`` (the same dwell rule fed the true object under the true
 spot centre in every frame: the share of target trials a perfect perceiver would hit, so
 the protocol's own bound — a jerk of the hand can carry the spot off a small object),
+``visible_oracle_hit_rate`` (the same, fed nothing in the frames where the drawn spot does not
+brighten its core by ``VISIBLE_RISE``: a spot on a surface rendered at the sensor's ceiling
+is invisible in the image, so this is the bound for a perceiver that only has the image),
 ``misses`` (target trials with no selection, or a wrong first object), ``pointed_accuracy`` (target trials whose scene JSON's first object is the
 target), ``false_selection_rate`` (non-target trials in which anything was selected),
 ``spot_detection_rate`` (frames with a drawn spot in view that the detector found within
@@ -42,6 +45,10 @@ from perception.seeds import evaluation_seeds
 from perception.spot import SpotStyle, draw_spot, wobble_path
 from perception.synth import (SceneRenderer, SynthConfig, add_sensor_noise,
                               build_scene_world, fixed_objects, random_objects)
+
+
+#: A spot is visible when it raises the brightness of some core pixel by this much (0–255).
+VISIBLE_RISE = 8.0
 
 
 @dataclass(frozen=True)
@@ -106,8 +113,13 @@ def pixel_scores(net, data, labels: LabelSpace, limit: int = 200) -> dict:
 
 
 def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
-             config: EvalConfig = EvalConfig(), allowed_parts=None, progress=None) -> dict:
-    """Run the protocol of the module docstring on ``n`` fresh scenes; return the figures."""
+             config: EvalConfig = EvalConfig(), allowed_parts=None, progress=None,
+             detector=None) -> dict:
+    """Run the protocol of the module docstring on ``n`` fresh scenes; return the figures.
+
+    ``detector``: the :class:`~perception.laser.SpotDetector` to use (default: its defaults
+    with the predictor's spot verifier), e.g. to compare detector settings on the same scenes.
+    """
     from perception.pipeline import Perceiver
     from robot.world import build_world
 
@@ -115,7 +127,7 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
     fixed = fixed_objects(labels)
     parts_conf = _Confusion(len(labels.parts) + 1)
     votes = []
-    targets = hits = pointed_ok = oracle_hits = 0
+    targets = hits = pointed_ok = oracle_hits = visible_hits = 0
     misses = {"no_selection": 0, "wrong_object": 0}
     negatives = false_sel = 0
     spots_drawn = spots_found = 0
@@ -128,13 +140,14 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         with SceneRenderer(world, labels, synth) as renderer:
             clean, truth_obj, truth_part = renderer.render_clean(rng)
         path, style, target = _laser_plan(rng, truth_obj, labels, synth, config)
-        perceiver = Perceiver(predictor, dwell_frames=config.dwell_frames,
+        perceiver = Perceiver(predictor, detector=detector, dwell_frames=config.dwell_frames,
                               tolerance=config.tolerance, allowed_parts=allowed_parts)
         sigma = float(rng.uniform(0.0, 6.0))
         oracle = DwellSelector(config.dwell_frames, config.tolerance)
+        visible_oracle = DwellSelector(config.dwell_frames, config.tolerance)
         for t in range(config.frames):
-            frame = clean if path is None else draw_spot(clean, tuple(path[t]), style)
-            frame = add_sensor_noise(frame, rng, sigma)
+            drawn = clean if path is None else draw_spot(clean, tuple(path[t]), style)
+            frame = add_sensor_noise(drawn, rng, sigma)
             t0 = time.perf_counter()
             result = perceiver.observe(frame)
             busy += time.perf_counter() - t0
@@ -145,14 +158,16 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
                 votes += instance_votes(pred.objects, truth_obj, config.min_object_px)
             if path is not None:
                 x, y = path[t]
-                k = 0
+                k, seen = 0, False
                 if 0 <= x < truth_obj.shape[1] and 0 <= y < truth_obj.shape[0]:
+                    seen = spot_visible(clean, drawn, x, y, style.core_radius)
                     k = object_at(truth_obj, x, y, style.core_radius)
                     spots_drawn += 1
                     s = result.reading.spot
                     if s is not None and np.hypot(s.x - x, s.y - y) <= 3.0:
                         spots_found += 1
                 oracle.update(labels.object_name(k) if k else None)
+                visible_oracle.update(labels.object_name(k) if k and seen else None)
         t0 = time.perf_counter()
         scene = perceiver.scene()
         busy += time.perf_counter() - t0
@@ -161,6 +176,7 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
             first = perceiver.attention[0] if perceiver.attention else None
             hits += first == target
             oracle_hits += bool(oracle.attention) and oracle.attention[0] == target
+            visible_hits += bool(visible_oracle.attention) and visible_oracle.attention[0] == target
             if first != target:
                 misses["no_selection" if first is None else "wrong_object"] += 1
             pointed_ok += bool(scene["objects"]) and scene["objects"][0]["name"] == target
@@ -184,6 +200,7 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         "object_instances": len(votes),
         "laser_trials": targets,
         "oracle_hit_rate": oracle_hits / targets if targets else 0.0,
+        "visible_oracle_hit_rate": visible_hits / targets if targets else 0.0,
         "misses": misses,
         "pointed_accuracy": pointed_ok / targets if targets else 0.0,
         "false_selection_rate": false_sel / negatives if negatives else 0.0,
@@ -192,6 +209,23 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         "per_part_iou": {labels.part_name(c): round(v, 4) for c, v in ious.items()},
         "per_object_accuracy": {k: round(float(np.mean(v)), 4) for k, v in sorted(per_obj.items())},
     }
+
+
+def spot_visible(clean: np.ndarray, drawn: np.ndarray, x: float, y: float, radius: float,
+                 min_rise: float = VISIBLE_RISE) -> bool:
+    """Whether a spot drawn at (x, y) brightens its core disc at all: some pixel's
+    ``Y = (R+G+B)/3`` rises by ``min_rise`` or more (on a surface already at the sensor's
+    ceiling it rises by nothing, and no camera-based perceiver can see it)."""
+    h, w = clean.shape[:2]
+    r = max(1.0, float(radius))
+    x0, x1 = max(0, int(np.floor(x - r))), min(w, int(np.ceil(x + r)) + 1)
+    y0, y1 = max(0, int(np.floor(y - r))), min(h, int(np.ceil(y + r)) + 1)
+    if x0 >= x1 or y0 >= y1:
+        return False
+    yy, xx = np.mgrid[y0:y1, x0:x1]
+    inside = (xx - x) ** 2 + (yy - y) ** 2 <= r * r
+    rise = (drawn[y0:y1, x0:x1].astype(np.float32) - clean[y0:y1, x0:x1]).mean(axis=2)
+    return bool(inside.any() and rise[inside].max() >= min_rise)
 
 
 def _laser_plan(rng, truth_obj, labels: LabelSpace, synth: SynthConfig, config: EvalConfig):

@@ -91,9 +91,9 @@ class SpotDetector:
     """Finds laser spots in RGB frames (see the module docstring for the method)."""
 
     max_radius: int = 6            # px; larger bright blobs are not a laser spot
-    tophat_v: float = 20.0         # candidate: top-hat of brightness Y (0–255) at least this
+    tophat_v: float = 6.0          # candidate: top-hat of brightness Y (0–255) at least this
     candidate_core_min: float = 60.0   # candidate: the core's smallest channel at least this
-    max_candidates: int = 30
+    max_candidates: int = 60
     # The hand-set rules (used when no learned verifier is given):
     core_min: float = 130.0        # the core's smallest channel: a laser core is near white
     contrast: float = 45.0         # peak of Y above the surround's quantile
@@ -101,10 +101,12 @@ class SpotDetector:
     glow_min: float = 60.0         # laser chroma near the core above that farther out
     # The learned verifier (perception.spot_verifier.SpotVerifier) and its threshold:
     verifier: object = field(default=None, compare=False, repr=False)
-    verifier_logit: float = 1.5    # a candidate is a spot at log-odds ≥ this
+    verifier_logit: float = 0.0    # a candidate is a spot at log-odds ≥ this
     verifier_margin: float = 1.0   # a second spot within this many log-odds: "multiple"
     track_px: float = 8.0          # tracking: candidates this close to the last spot (px) ...
-    track_logit: float = -1.0      # ... are spots at log-odds ≥ this (hysteresis)
+    track_logit: float = -3.0      # ... are spots at log-odds ≥ this (hysteresis)
+    track_frames: int = 2          # the last spot stays a hint this many frames without a spot
+    merge_px: float = 6.0          # spots closer than this (px) are one spot (the strongest)
     ambiguity: float = 0.75        # rules: a second spot this strong (relative): "multiple"
 
     def candidates(self, image) -> list[tuple[int, int]]:
@@ -169,19 +171,36 @@ class SpotDetector:
         if not spots:
             return LaserReading(NONE)
         spots.sort(key=lambda s: -s.strength)
+        spots = self._merge(spots)
         if self.verifier is not None:   # strengths are log-odds
             strong = tuple(s for s in spots if s.strength >= spots[0].strength - self.verifier_margin)
         else:                           # strengths are top-hat heights
             strong = tuple(s for s in spots if s.strength >= self.ambiguity * spots[0].strength)
+        if len(strong) > 1 and near is not None and self.verifier is not None:
+            tracked = [s for s in strong if self._is_near((s.x, s.y), near)]
+            if len(tracked) == 1:   # the spot being tracked, beside a spot-like highlight
+                return LaserReading(SPOT, (tracked[0],))
         if len(strong) > 1:
             return LaserReading(MULTIPLE, strong)
         return LaserReading(SPOT, (spots[0],))
 
+    def _merge(self, spots: list[Spot]) -> list[Spot]:
+        """Spots (strongest first) without those within ``merge_px`` of a stronger one: a
+        saturated core is a plateau whose maxima can lie a core's width apart."""
+        kept: list[Spot] = []
+        for s in spots:
+            if all(math.hypot(s.x - k.x, s.y - k.y) > self.merge_px for k in kept):
+                kept.append(s)
+        return kept
+
     def _threshold(self, point, near) -> float:
         """The verifier threshold of a candidate: lower near the previous frame's spot."""
-        if near is not None and math.hypot(point[0] - near[0], point[1] - near[1]) <= self.track_px:
+        if near is not None and self._is_near(point, near):
             return min(self.track_logit, self.verifier_logit)
         return self.verifier_logit
+
+    def _is_near(self, point, near) -> bool:
+        return math.hypot(point[0] - near[0], point[1] - near[1]) <= self.track_px
 
     def _spot(self, th, chroma, px: int, py: int, strength: float) -> Spot:
         """A kept candidate's sub-pixel centre (top-hat-weighted over 3 px), colour and area."""
@@ -228,6 +247,29 @@ class SpotDetector:
             if rise > best[1]:
                 best = (colour, rise)
         return best
+
+
+@dataclass
+class SpotTrack:
+    """Where the spot was last seen: the ``near`` hint of :meth:`SpotDetector.detect`.
+
+    The hint is the last single spot's centre; it is kept for ``memory`` frames without one
+    (a dim frame, a highlight beside the spot) and then dropped.
+    """
+
+    memory: int = 0
+    hint: tuple[float, float] | None = None
+    _age: int = 0
+
+    def update(self, reading: LaserReading) -> None:
+        """Take one frame's reading."""
+        s = reading.spot
+        if s is not None:
+            self.hint, self._age = (s.x, s.y), 0
+            return
+        self._age += 1
+        if self._age > self.memory:
+            self.hint = None
 
 
 def object_at(labels: np.ndarray, x: float, y: float, radius: float = 2.5,

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.frames import as_rgb_uint8
-from perception.laser import DwellSelector, LaserReading, SpotDetector
+from perception.laser import DwellSelector, LaserReading, SpotDetector, SpotTrack
 from perception.scene_builder import InstanceRules, ObjectInstance, instance_at
 
 
@@ -64,7 +64,7 @@ class Perceiver:
         self.allowed_parts = allowed_parts
         self.rules = rules
         self._seen: dict[str, _Running] = {}
-        self._last_spot: tuple[float, float] | None = None   # the tracking hint (laser module)
+        self.track = SpotTrack(detector.track_frames)   # the tracking hint (laser module)
 
     @property
     def attention(self) -> tuple[str, ...]:
@@ -72,8 +72,8 @@ class Perceiver:
 
     def observe(self, frame) -> FrameResult:
         rgb = as_rgb_uint8(frame, "frame")
-        reading = self.detector.detect(rgb, near=self._last_spot)
-        self._last_spot = None if reading.spot is None else (reading.spot.x, reading.spot.y)
+        reading = self.detector.detect(rgb, near=self.track.hint)
+        self.track.update(reading)
         instance = None
         if reading.spot is not None:   # the network only runs when there is a spot to look under
             s = reading.spot

@@ -18,11 +18,29 @@ def test_perception_eval_json_has_the_spec_keys():
     for key in ("object_accuracy", "part_miou", "laser_hit_rate", "fps", "n"):
         assert key in figures
     assert figures["n"] == 2 and figures["frames"] == 12
-    for key in ("object_accuracy", "part_miou", "laser_hit_rate", "oracle_hit_rate"):
+    for key in ("object_accuracy", "part_miou", "laser_hit_rate", "oracle_hit_rate",
+                "visible_oracle_hit_rate"):
         assert 0.0 <= figures[key] <= 1.0
+    assert figures["visible_oracle_hit_rate"] <= figures["oracle_hit_rate"]
     assert sum(figures["misses"].values()) <= figures["laser_trials"]
     assert figures["fps"] > 0
     assert figures["seeds"][0] >= 10 ** 9            # the evaluation seed range
+
+
+def test_a_spot_on_a_surface_at_the_sensor_ceiling_is_not_visible():
+    import numpy as np
+
+    from perception.evaluate import spot_visible
+    from perception.spot import SpotStyle, draw_spot
+
+    style = SpotStyle("red", 2.5, 4.5, 0.85, 0.8)
+    for value, visible in ((120, True), (255, False)):
+        clean = np.full((40, 50, 3), value, np.uint8)
+        drawn = draw_spot(clean, (20.0, 18.0), style)
+        assert spot_visible(clean, drawn, 20.0, 18.0, style.core_radius) is visible
+    grey = np.full((40, 50, 3), 120, np.uint8)
+    assert not spot_visible(grey, grey, 20.0, 18.0, 2.5)       # nothing drawn
+    assert not spot_visible(grey, grey, -9.0, 18.0, 2.5)       # outside the frame
 
 
 def test_perception_eval_bad_options_are_one_line_errors(tmp_path):

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from perception.laser import DwellSelector, SpotDetector, object_at
+from perception.laser import LaserReading, Spot, DwellSelector, SpotDetector, SpotTrack, object_at
 from perception.spot import SpotStyle, draw_spot, wobble_path
 
 
@@ -119,12 +119,14 @@ def test_tracking_keeps_a_dim_spot_near_the_last_one_only():
     (hysteresis), and still not one anywhere else in the frame."""
     style = SpotStyle("red", 2.5, 4.5, 0.85, 0.8)
     img = draw_spot(grey(), (60, 50), style)
-    detector = SpotDetector(verifier=_FixedLogits(lambda x, y: 0.0))   # under verifier_logit 1.5
+    detector = SpotDetector(verifier=_FixedLogits(lambda x, y: 0.0),   # under verifier_logit
+                            verifier_logit=1.5, track_logit=-1.0)
     assert detector.detect(img).status == "none"
     near = detector.detect(img, near=(63.0, 54.0))
     assert near.status == "spot" and np.hypot(near.spot.x - 60, near.spot.y - 50) < 1.5
     assert detector.detect(img, near=(100.0, 50.0)).status == "none"
-    weak = SpotDetector(verifier=_FixedLogits(lambda x, y: -3.0))      # under track_logit too
+    weak = SpotDetector(verifier=_FixedLogits(lambda x, y: -3.0),      # under track_logit too
+                        verifier_logit=1.5, track_logit=-1.0)
     assert weak.detect(img, near=(60.0, 50.0)).status == "none"
 
 
@@ -148,7 +150,48 @@ def test_perceiver_passes_the_last_spot_as_tracking_hint():
     frames = [draw_spot(grey(), (60, 50), style), draw_spot(grey(), (62, 51), style),
               grey(), draw_spot(grey(), (62, 51), style)]
     logits = iter([3.0, 0.5, 0.5])   # one candidate per spot frame, none in the blank one
-    perceiver = Perceiver(_Background(),
-                          detector=SpotDetector(verifier=_FixedLogits(lambda x, y: next(logits))))
+    perceiver = Perceiver(_Background(), detector=SpotDetector(
+        verifier=_FixedLogits(lambda x, y: next(logits)), verifier_logit=1.5, track_logit=-1.0,
+        track_frames=0))
     statuses = [perceiver.observe(f).reading.status for f in frames]
     assert statuses == ["spot", "spot", "none", "none"]
+    # With a memory of one frame the blank frame does not end the track.
+    logits = iter([3.0, 0.5, 0.5])
+    perceiver = Perceiver(_Background(), detector=SpotDetector(
+        verifier=_FixedLogits(lambda x, y: next(logits)), verifier_logit=1.5, track_logit=-1.0,
+        track_frames=1))
+    assert [perceiver.observe(f).reading.status for f in frames] == ["spot", "spot", "none", "spot"]
+
+
+def test_spot_track_keeps_the_hint_for_memory_frames():
+    track = SpotTrack(memory=2)
+    assert track.hint is None
+    track.update(LaserReading("spot", (Spot(10.0, 20.0, "red", 3.0, 9),)))
+    assert track.hint == (10.0, 20.0)
+    for _ in range(2):
+        track.update(LaserReading("none"))
+        assert track.hint == (10.0, 20.0)
+    track.update(LaserReading("multiple"))   # a third frame without a single spot
+    assert track.hint is None
+
+
+def test_tracking_picks_the_tracked_one_of_two_spots():
+    """Two equally strong spots are "multiple"; when one continues the track it is the spot."""
+    style = SpotStyle("red", 2.5, 4.5, 0.85, 0.8)
+    img = draw_spot(draw_spot(grey(), (40, 40), style), (120, 80), style)
+    detector = SpotDetector(verifier=_FixedLogits(lambda x, y: 3.0))
+    assert detector.detect(img).status == "multiple"
+    tracked = detector.detect(img, near=(118.0, 79.0))
+    assert tracked.status == "spot" and np.hypot(tracked.spot.x - 120, tracked.spot.y - 80) < 1.5
+    assert detector.detect(img, near=(80.0, 60.0)).status == "multiple"   # near neither
+
+
+def test_close_maxima_merge_into_one_spot():
+    """Two maxima a core's width apart (a saturated plateau) are one spot with merge_px."""
+    style = SpotStyle("red", 1.8, 3.0, 0.85, 0.8)
+    img = draw_spot(draw_spot(grey(), (60, 50), style), (65, 50), style)
+    loose = SpotDetector(verifier=_FixedLogits(lambda x, y: 3.0), merge_px=0.0)
+    merged = SpotDetector(verifier=_FixedLogits(lambda x, y: 3.0), merge_px=6.0)
+    assert len(loose.detect(img).spots) == 2
+    assert merged.detect(img).status == "spot"
+
