@@ -32,11 +32,15 @@ log-odds of the best.
 
 Tracking (hysteresis). A hand-held spot moves a few pixels between frames, so where it was
 in the last frame is evidence for where it is now: ``detect(image, near=(x, y))`` lowers the
-verifier's threshold to ``track_logit`` for candidates within ``track_px`` of ``near`` (the
-previous frame's spot; :class:`perception.pipeline.Perceiver` passes it). A dim spot on a
-bright or dark surface, found once with confidence, is then kept in the frames where its
-log-odds dip below ``verifier_logit``; elsewhere in the frame the full threshold holds, so a
-highlight far from the spot is not accepted by it. With the rules the runner-up must reach ``ambiguity`` of the best
+verifier's threshold to ``track_logit`` for candidates within ``track_px`` of ``near`` (where
+the spot was last seen: :class:`SpotTrack`, which :class:`perception.pipeline.Perceiver`
+keeps, holds it for ``track_frames`` frames without a spot). A dim spot on a bright or dark
+surface, found once with confidence, is then kept in the frames where its log-odds dip below
+``verifier_logit``; elsewhere in the frame the full threshold holds, so a highlight far from
+the spot is not accepted by it. When two spots are strong and exactly one of them is near
+``near``, that one is the spot: a spot-like highlight beside the tracked laser does not make
+the frame ambiguous. Spots closer than ``merge_px`` are one (a saturated core is a plateau
+whose maxima can lie a core's width apart). With the rules the runner-up must reach ``ambiguity`` of the best
 top-hat height. docs/perception.md compares the two on rendered scenes.
 
 The answer is a :class:`LaserReading`: ``"none"``, ``"spot"`` or ``"multiple"`` (two spots of
