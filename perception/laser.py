@@ -105,10 +105,10 @@ class SpotDetector:
     glow_min: float = 60.0         # laser chroma near the core above that farther out
     # The learned verifier (perception.spot_verifier.SpotVerifier) and its threshold:
     verifier: object = field(default=None, compare=False, repr=False)
-    verifier_logit: float = 0.0    # a candidate is a spot at log-odds ≥ this
+    verifier_logit: float = 0.5    # a candidate is a spot at log-odds ≥ this
     verifier_margin: float = 1.0   # a second spot within this many log-odds: "multiple"
     track_px: float = 8.0          # tracking: candidates this close to the last spot (px) ...
-    track_logit: float = -3.0      # ... are spots at log-odds ≥ this (hysteresis)
+    track_logit: float = -1.0      # ... are spots at log-odds ≥ this (hysteresis)
     track_frames: int = 2          # the last spot stays a hint this many frames without a spot
     merge_px: float = 6.0          # spots closer than this (px) are one spot (the strongest)
     ambiguity: float = 0.75        # rules: a second spot this strong (relative): "multiple"
