@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from perception.laser import LaserReading, Spot, DwellSelector, SpotDetector, SpotTrack, object_at
+from perception.laser import DwellSelector, LaserReading, Spot, SpotDetector, SpotTrack, object_at
 from perception.spot import SpotStyle, draw_spot, wobble_path
 
 
