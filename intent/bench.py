@@ -357,23 +357,27 @@ def reproduction_s(ctx: BenchContext) -> float:
 # ---- running -------------------------------------------------------------------------------
 
 def run(names=None, logic=None, quick: bool = False, seed: int = 0,
-        progress: Callable[[str], None] | None = None) -> dict:
-    """Run the named measurements (None: all) and return ``{name: value}``; the scratch folder
-    is removed afterwards."""
+        progress: Callable[[str], None] | None = None, scratch=None) -> dict:
+    """Run the named measurements (None: all) and return ``{name: value}``.
+
+    The measurements write into ``scratch`` when given (kept), else into a temporary folder
+    removed afterwards."""
     known = [n for n, _ in MEASUREMENTS]
     for n in names or ():
         if n not in known:
             from intent.errors import IntentError
             raise IntentError(f"bench: unknown measurement {n!r} (known: {', '.join(known)})")
+    if scratch is None:
+        with tempfile.TemporaryDirectory(prefix="intent-bench-") as folder:
+            return run(names, logic, quick, seed, progress, Path(folder))
+    ctx = BenchContext(logic=logic, quick=quick, seed=seed, scratch=Path(scratch))
     results = {}
-    with tempfile.TemporaryDirectory(prefix="intent-bench-") as scratch:
-        ctx = BenchContext(logic=logic, quick=quick, seed=seed, scratch=Path(scratch))
-        for name, fn in MEASUREMENTS:
-            if names and name not in names:
-                continue
-            if progress:
-                progress(name)
-            results[name] = fn(ctx)
+    for name, fn in MEASUREMENTS:
+        if names and name not in names:
+            continue
+        if progress:
+            progress(name)
+        results[name] = fn(ctx)
     return results
 
 

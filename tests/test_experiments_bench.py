@@ -2,9 +2,8 @@
 from intent import bench
 
 
-def test_reproduction_s_times_the_whole_run(tmp_path, monkeypatch):
-    monkeypatch.setattr(bench.tempfile, "mkdtemp", lambda prefix="": str(tmp_path))
-    result = bench.run(["reproduction_s"], quick=True)
+def test_reproduction_s_times_the_whole_run(tmp_path):
+    result = bench.run(["reproduction_s"], quick=True, scratch=tmp_path)
     assert set(result) == {"reproduction_s"}
     assert 0.0 < result["reproduction_s"] < 600.0
     out = tmp_path / "experiments"
