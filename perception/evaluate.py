@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.labels import LabelSpace
-from perception.laser import DwellSelector, object_at
+from perception.laser import DwellSelector, disc_window, object_at
 from perception.seeds import evaluation_seeds
 from perception.spot import SpotStyle, draw_spot, wobble_path
 from perception.synth import (SceneRenderer, SynthConfig, add_sensor_noise,
@@ -216,15 +216,11 @@ def spot_visible(clean: np.ndarray, drawn: np.ndarray, x: float, y: float, radiu
     """Whether a spot drawn at (x, y) brightens its core disc at all: some pixel's
     ``Y = (R+G+B)/3`` rises by ``min_rise`` or more (on a surface already at the sensor's
     ceiling it rises by nothing, and no camera-based perceiver can see it)."""
-    h, w = clean.shape[:2]
-    r = max(1.0, float(radius))
-    x0, x1 = max(0, int(np.floor(x - r))), min(w, int(np.ceil(x + r)) + 1)
-    y0, y1 = max(0, int(np.floor(y - r))), min(h, int(np.ceil(y + r)) + 1)
-    if x0 >= x1 or y0 >= y1:
+    window = disc_window(clean.shape, x, y, max(1.0, float(radius)))
+    if window is None:
         return False
-    yy, xx = np.mgrid[y0:y1, x0:x1]
-    inside = (xx - x) ** 2 + (yy - y) ** 2 <= r * r
-    rise = (drawn[y0:y1, x0:x1].astype(np.float32) - clean[y0:y1, x0:x1]).mean(axis=2)
+    rows, cols, inside = window
+    rise = (drawn[rows, cols].astype(np.float32) - clean[rows, cols]).mean(axis=2)
     return bool(inside.any() and rise[inside].max() >= min_rise)
 
 

@@ -40,8 +40,9 @@ surface, found once with confidence, is then kept in the frames where its log-od
 the spot is not accepted by it. When two spots are strong and exactly one of them is near
 ``near``, that one is the spot: a spot-like highlight beside the tracked laser does not make
 the frame ambiguous. Spots closer than ``merge_px`` are one (a saturated core is a plateau
-whose maxima can lie a core's width apart). With the rules the runner-up must reach ``ambiguity`` of the best
-top-hat height. docs/perception.md compares the two on rendered scenes.
+whose maxima can lie a core's width apart). With the rules the runner-up must reach
+``ambiguity`` of the best top-hat height. docs/perception.md compares the two on rendered
+scenes.
 
 The answer is a :class:`LaserReading`: ``"none"``, ``"spot"`` or ``"multiple"`` (two spots of
 comparable strength: the user's intent is ambiguous).
@@ -115,10 +116,13 @@ class SpotDetector:
 
     def candidates(self, image) -> list[tuple[int, int]]:
         """Integer (x, y) of the bright, near-white local maxima of the top-hat, strongest first."""
+        rgb = as_rgb_uint8(image)
+        return self._candidates(rgb, self._tophat(rgb))
+
+    def _candidates(self, rgb: np.ndarray, th: np.ndarray) -> list[tuple[int, int]]:
+        """:meth:`candidates` of a uint8 RGB frame whose top-hat ``th`` is already computed."""
         import cv2
 
-        rgb = as_rgb_uint8(image)
-        th = self._tophat(rgb)
         peaks = (th >= self.tophat_v) & (th >= cv2.dilate(th, np.ones((5, 5), np.uint8)))
         ys, xs = np.nonzero(peaks)
         order = np.argsort(-th[ys, xs], kind="stable")
@@ -149,13 +153,13 @@ class SpotDetector:
         the module docstring; used with the learned verifier only).
         """
         rgb8 = as_rgb_uint8(image)
-        points = self.candidates(rgb8)
+        th = self._tophat(rgb8)
+        points = self._candidates(rgb8, th)
         if not points:
             return LaserReading(NONE)
         rgb = rgb8.astype(np.int16)
         r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
         chroma = {"red": r - np.maximum(g, b), "green": g - np.maximum(r, b)}
-        th = self._tophat(rgb8)
         if self.verifier is not None:
             logits = self.verifier.logits(rgb8, points)
             kept = [(p, float(lg)) for p, lg in zip(points, logits)
@@ -276,6 +280,19 @@ class SpotTrack:
             self.hint = None
 
 
+def disc_window(shape, x: float, y: float, radius: float):
+    """The disc of ``radius`` px about (x, y) in an array of ``shape`` (H, W, ...):
+    ``(rows, cols, inside)`` — the slices of its bounding box clipped to the array and the
+    mask of the box's pixels within the disc —, or None when the box lies outside the array."""
+    h, w = shape[:2]
+    x0, x1 = max(0, int(np.floor(x - radius))), min(w, int(np.ceil(x + radius)) + 1)
+    y0, y1 = max(0, int(np.floor(y - radius))), min(h, int(np.ceil(y + radius)) + 1)
+    if x0 >= x1 or y0 >= y1:
+        return None
+    yy, xx = np.mgrid[y0:y1, x0:x1]
+    return slice(y0, y1), slice(x0, x1), (xx - x) ** 2 + (yy - y) ** 2 <= radius * radius
+
+
 def object_at(labels: np.ndarray, x: float, y: float, radius: float = 2.5,
               min_fraction: float = 0.5) -> int:
     """The object label under a spot at (x, y) in an ``H×W`` integer label map (0 = background).
@@ -284,19 +301,15 @@ def object_at(labels: np.ndarray, x: float, y: float, radius: float = 2.5,
     least ``min_fraction`` of the disc; else 0 (the spot is off any object).
     """
     labels = np.asarray(labels)
-    h, w = labels.shape
-    r = max(0.5, float(radius))
-    x0, x1 = max(0, int(np.floor(x - r))), min(w, int(np.ceil(x + r)) + 1)
-    y0, y1 = max(0, int(np.floor(y - r))), min(h, int(np.ceil(y + r)) + 1)
-    if x0 >= x1 or y0 >= y1:
+    window = disc_window(labels.shape, x, y, max(0.5, float(radius)))
+    if window is None:
         return 0
-    yy, xx = np.mgrid[y0:y1, x0:x1]
-    inside = (xx - x) ** 2 + (yy - y) ** 2 <= r * r
-    if not inside.any():
+    rows, cols, inside = window
+    if not inside.any():   # a disc smaller than a pixel: the pixel nearest its centre
         inside = np.zeros_like(inside)
-        inside[min(max(int(round(y)) - y0, 0), y1 - y0 - 1),
-               min(max(int(round(x)) - x0, 0), x1 - x0 - 1)] = True
-    vals = labels[y0:y1, x0:x1][inside]
+        inside[min(max(int(round(y)) - rows.start, 0), rows.stop - rows.start - 1),
+               min(max(int(round(x)) - cols.start, 0), cols.stop - cols.start - 1)] = True
+    vals = labels[rows, cols][inside]
     fg = vals[vals > 0]
     if fg.size < min_fraction * vals.size:
         return 0
