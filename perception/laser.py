@@ -326,6 +326,12 @@ class DwellSelector:
     ``dwell_frames`` frames with never more than ``tolerance`` consecutive frames elsewhere in
     between; it is selected once per dwell (staying on it selects nothing new). ``attention``
     lists the selections in order, without repeats.
+
+    One candidate is followed at a time, so a name that flickers in and out of an object's
+    frames does not unseat it. When the candidate has been away for more than ``tolerance``
+    frames, the newest object observed in those frames takes its place with the frames it was
+    observed in already counted (a run ``bottle ×3, can ×3, bottle ×5`` selects the bottle at
+    its fifth frame, as the rule above says).
     """
 
     dwell_frames: int = 5
@@ -333,7 +339,7 @@ class DwellSelector:
     attention: list = field(default_factory=list)
     _candidate: object = None
     _count: int = 0
-    _misses: int = 0
+    _away: list = field(default_factory=list)   # observations since the candidate's last one
     _selected: bool = False
 
     def __post_init__(self):
@@ -344,17 +350,23 @@ class DwellSelector:
         """Take one frame's observation; return the object selected by it, else None."""
         if observed is not None and observed == self._candidate:
             self._count += 1
-            self._misses = 0
+            self._away = []
         else:
-            self._misses += 1
-            if self._misses > self.tolerance or self._candidate is None:
-                self._candidate = observed
-                self._count = 1 if observed is not None else 0
-                self._misses = 0
-                self._selected = False
+            self._away.append(observed)
+            if len(self._away) > self.tolerance or self._candidate is None:
+                self._take_over()
         if self._candidate is not None and not self._selected and self._count >= self.dwell_frames:
             self._selected = True
             if self._candidate not in self.attention:
                 self.attention.append(self._candidate)
             return self._candidate
         return None
+
+    def _take_over(self) -> None:
+        """The newest object seen while the candidate was away becomes the candidate."""
+        seen = [i for i, o in enumerate(self._away) if o is not None]
+        new = self._away[seen[-1]] if seen else None
+        self._candidate = new
+        self._count = sum(o == new for o in self._away) if new is not None else 0
+        self._away = self._away[seen[-1] + 1:] if seen else []
+        self._selected = False

@@ -84,6 +84,25 @@ def test_dwell_tolerates_short_wobble_but_not_a_move():
     assert sel.attention == ["knife"]
 
 
+def test_dwell_counts_the_frames_a_newcomer_was_seen_while_taking_over():
+    """bottle ×3, can ×3, bottle ×5: the bottle's last five frames are a dwell (the rule of
+    the docstring); counting it afresh from the take-over frame would select nothing."""
+    sel = DwellSelector(dwell_frames=5, tolerance=2)
+    out = [sel.update(o) for o in ["bottle"] * 3 + ["can"] * 3 + ["bottle"] * 5 + ["table"]]
+    assert out.index("bottle") == 10 and sel.attention == ["bottle"]
+    sel = DwellSelector(dwell_frames=4, tolerance=2)
+    out = [sel.update(o) for o in ["mug", "knife", "knife", None, "knife", "knife"]]
+    assert out[-1] == "knife" and sel.attention == ["knife"]   # knife's frames 2, 3, 5, 6
+
+
+def test_dwell_keeps_its_candidate_through_a_flicker():
+    """A name flickering in the candidate's frames never takes over (nor gets selected)."""
+    sel = DwellSelector(dwell_frames=5, tolerance=2)
+    for o in ["mug", "bowl"] * 6:
+        sel.update(o)
+    assert sel.attention == ["mug"]
+
+
 def test_dwell_attention_order_without_repeats():
     sel = DwellSelector(dwell_frames=2, tolerance=0)
     for o in ["knife"] * 3 + [None] + ["table"] * 3 + ["knife"] * 3:
