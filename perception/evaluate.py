@@ -114,11 +114,12 @@ def pixel_scores(net, data, labels: LabelSpace, limit: int = 200) -> dict:
 
 def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
              config: EvalConfig = EvalConfig(), allowed_parts=None, progress=None,
-             detector=None) -> dict:
+             detector=None, class_vote: bool = True) -> dict:
     """Run the protocol of the module docstring on ``n`` fresh scenes; return the figures.
 
     ``detector``: the :class:`~perception.laser.SpotDetector` to use (default: its defaults
-    with the predictor's spot verifier), e.g. to compare detector settings on the same scenes.
+    with the predictor's spot verifier), e.g. to compare detector settings on the same scenes;
+    ``class_vote``: the perceiver's (:class:`~perception.pipeline.Perceiver`).
     """
     from perception.pipeline import Perceiver
     from robot.world import build_world
@@ -141,7 +142,8 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
             clean, truth_obj, truth_part = renderer.render_clean(rng)
         path, style, target = _laser_plan(rng, truth_obj, labels, synth, config)
         perceiver = Perceiver(predictor, detector=detector, dwell_frames=config.dwell_frames,
-                              tolerance=config.tolerance, allowed_parts=allowed_parts)
+                              tolerance=config.tolerance, allowed_parts=allowed_parts,
+                              class_vote=class_vote)
         sigma = float(rng.uniform(0.0, 6.0))
         oracle = DwellSelector(config.dwell_frames, config.tolerance)
         visible_oracle = DwellSelector(config.dwell_frames, config.tolerance)

@@ -1,9 +1,11 @@
 """Camera frames in, the scene JSON of SPEC §8 out: laser, network, dwell, instances.
 
 Per frame (:meth:`Perceiver.observe`): find the laser spot (:class:`~perception.laser.
-SpotDetector`, told where the last frame's spot was: tracking hysteresis); if there is exactly one, run the network
-(:class:`~perception.predictor.Predictor`) and take the object instance under the spot (:func:`~perception.scene_builder.instance_at`) and feed its name —
-or None for no spot, two spots, or a spot on the background — to the
+SpotDetector`, told where the last frame's spot was: tracking hysteresis); if there is
+exactly one, run the network (:class:`~perception.predictor.Predictor`), take the object
+instance under the spot (:func:`~perception.scene_builder.instance_region`), name it by the
+class voted over the frames the spot has stayed on that instance (:class:`ClassVote`), and
+feed the name — or None for no spot, two spots, or a spot on the background — to the
 :class:`~perception.laser.DwellSelector`. An object's part and object confidences are
 averaged over the frames the spot was on it. :meth:`Perceiver.scene` lists the selected
 objects in the order they were selected.
@@ -16,7 +18,8 @@ import numpy as np
 
 from perception.frames import as_rgb_uint8
 from perception.laser import DwellSelector, LaserReading, SpotDetector, SpotTrack
-from perception.scene_builder import InstanceRules, ObjectInstance, instance_at
+from perception.scene_builder import (InstanceRules, ObjectInstance, describe_instance,
+                                      instance_region)
 
 
 @dataclass
@@ -47,15 +50,51 @@ class _Running:
                 "parts": {p: round(s / k, digits) for p, (s, k) in self.parts.items()}}
 
 
+class ClassVote:
+    """The class of the instance the spot stays on, voted over the frames it stayed there.
+
+    The network's class of one object can flicker from frame to frame (the laser's glare and
+    the sensor noise change; a mug read as a bowl in every third frame), and a flickering
+    name never dwells. Each frame ``t`` with an instance mask ``M_t`` adds the instance's mean
+    class probabilities ``v_t(c) = mean_{M_t} P(c)``; the voted class is
+
+        ĉ = argmax_{c ≠ background} Σ_t v_t(c)
+
+    over the frames since the vote began. The vote begins afresh when the spot is on another
+    instance: ``|M_t ∩ M_prev| < min_overlap · min(|M_t|, |M_prev|)`` for the last mask
+    ``M_prev`` (frames without an instance between the two do not break it: a missed spot).
+    """
+
+    def __init__(self, min_overlap: float = 0.5):
+        self.min_overlap = min_overlap
+        self._sum: np.ndarray | None = None
+        self._mask: np.ndarray | None = None
+
+    def update(self, object_prob: np.ndarray, mask: np.ndarray) -> int:
+        """Add one frame's instance (H×W×(1+n) probabilities, its H×W bool mask); return ĉ."""
+        v = object_prob[mask].mean(axis=0)
+        if self._mask is None or not self._same_instance(mask):
+            self._sum = np.zeros_like(v)
+        self._sum += v
+        self._mask = mask
+        return int(np.argmax(self._sum[1:]) + 1)
+
+    def _same_instance(self, mask: np.ndarray) -> bool:
+        smaller = min(int(mask.sum()), int(self._mask.sum()))
+        return int((mask & self._mask).sum()) >= self.min_overlap * smaller
+
+
 class Perceiver:
     """Stateful frame-by-frame perception of what the user attends to (see module docstring).
 
     ``allowed_parts(object) -> parts`` (e.g. a rule base's ``default_parts``) restricts the
-    reported parts to those the ontology gives the object.
+    reported parts to those the ontology gives the object. ``class_vote=False`` names each
+    frame's instance by its own majority class (no :class:`ClassVote`).
     """
 
     def __init__(self, predictor, detector: SpotDetector | None = None, dwell_frames: int = 5,
-                 tolerance: int = 2, allowed_parts=None, rules: InstanceRules = InstanceRules()):
+                 tolerance: int = 2, allowed_parts=None, rules: InstanceRules = InstanceRules(),
+                 class_vote: bool = True):
         self.predictor = predictor
         if detector is None:   # the spot verifier shipped with the weights, if any
             detector = SpotDetector(verifier=getattr(predictor, "spot_verifier", None))
@@ -65,6 +104,7 @@ class Perceiver:
         self.rules = rules
         self._seen: dict[str, _Running] = {}
         self.track = SpotTrack(detector.track_frames)   # the tracking hint (laser module)
+        self.vote = ClassVote() if class_vote else None
 
     @property
     def attention(self) -> tuple[str, ...]:
@@ -78,8 +118,13 @@ class Perceiver:
         if reading.spot is not None:   # the network only runs when there is a spot to look under
             s = reading.spot
             prediction = self.predictor.predict(rgb)
-            instance = instance_at(prediction, s.x, s.y, self.predictor.labels,
-                                   self.allowed_parts, self.rules)
+            region = instance_region(prediction, s.x, s.y, self.rules)
+            if region is not None:
+                c, mask = region
+                if self.vote is not None:
+                    c = self.vote.update(prediction.object_prob, mask)
+                instance = describe_instance(prediction, c, mask, self.predictor.labels,
+                                             self.allowed_parts, self.rules)
         pointed = instance.name if instance is not None else None
         if instance is not None:
             self._seen.setdefault(instance.name, _Running()).add(instance)

@@ -52,6 +52,17 @@ class InstanceRules:
 def instance_at(prediction, x: float, y: float, labels: LabelSpace,
                 allowed_parts=None, rules: InstanceRules = InstanceRules()) -> ObjectInstance | None:
     """The object instance under the spot at (x, y), or None if the spot is on background."""
+    region = instance_region(prediction, x, y, rules)
+    if region is None:
+        return None
+    c, mask = region
+    return describe_instance(prediction, c, mask, labels, allowed_parts, rules)
+
+
+def instance_region(prediction, x: float, y: float,
+                    rules: InstanceRules = InstanceRules()) -> tuple[int, np.ndarray] | None:
+    """``(c, M)``: the class under the spot and its instance mask (module docstring), or None
+    if the spot is on background."""
     import cv2
 
     classes = prediction.objects
@@ -67,7 +78,13 @@ def instance_at(prediction, x: float, y: float, labels: LabelSpace,
     under = under[under > 0]
     if under.size == 0:
         return None
-    mask = comp == np.bincount(under).argmax()
+    return c, comp == np.bincount(under).argmax()
+
+
+def describe_instance(prediction, c: int, mask: np.ndarray, labels: LabelSpace,
+                      allowed_parts=None, rules: InstanceRules = InstanceRules()) -> ObjectInstance:
+    """The instance of class ``c`` (1-based object class) over ``mask``: its confidence (the
+    mean probability of ``c`` over the mask) and parts (module docstring)."""
     name = labels.object_name(c)
     confidence = float(prediction.object_prob[..., c][mask].mean())
     parts: dict[str, float] = {}

@@ -127,3 +127,55 @@ def test_scene_json_validates_against_the_rule_base():
     scene = Scene.from_dict(perceiver.scene(), rb)
     assert [o.name for o in scene.objects] == [obj]
     assert set(scene.objects[0].parts) <= set(part)
+
+
+class FlickeringPredictor(FakePredictor):
+    """The left object reads as cupX (p 0.9) in even calls, toolY (p 0.55, cupX 0.35) in odd."""
+
+    def __init__(self):
+        super().__init__()
+        obj, part = label_maps()
+        steady = self.prediction
+        flipped = soft(np.where(obj == 1, 2, obj), 3, 0.55)
+        flipped[obj == 1, 1] = 0.35
+        self.sequence = [steady, Prediction(flipped, steady.part_prob)]
+        self.calls = 0
+
+    def predict(self, frame):
+        self.calls += 1
+        return self.sequence[(self.calls - 1) % 2]
+
+
+def test_class_vote_names_a_flickering_instance_by_its_evidence():
+    """Alternating per-frame names never dwell (tolerance 0); the voted name does."""
+    names = {}
+    for vote in (True, False):
+        perceiver = Perceiver(FlickeringPredictor(), dwell_frames=4, tolerance=0, class_vote=vote)
+        frames = frames_pointing([((25, 45), 8)], np.random.default_rng(3))
+        names[vote] = [perceiver.observe(f).pointed for f in frames]
+        if vote:
+            assert perceiver.attention == ("cupX",)
+            scene = perceiver.scene()["objects"][0]
+            # the confidence is the voted class's mean probability: 0.9 and 0.35 alternating
+            assert scene["confidence"] == pytest.approx((0.9 + 0.35) / 2, abs=1e-3)
+        else:
+            assert perceiver.attention == ()
+    assert names[True] == ["cupX"] * 8
+    assert names[False] == ["cupX", "toolY"] * 4
+
+
+def test_class_vote_restarts_on_another_instance():
+    from perception.pipeline import ClassVote
+
+    obj, _ = label_maps()
+    prob = soft(obj, 3, 0.9)
+    vote = ClassVote()
+    for _ in range(5):                                   # long evidence for cupX ...
+        assert vote.update(prob, obj == 1) == 1
+    assert vote.update(prob, obj == 2) == 2              # ... does not carry over to toolY
+    half = np.zeros_like(obj, bool)
+    half[20:45, 10:50] = True                            # half of cupX's mask: the same instance
+    flipped = soft(np.where(obj == 1, 2, obj), 3, 0.6)
+    vote = ClassVote()
+    vote.update(prob, obj == 1)
+    assert vote.update(flipped, half) == 1               # one odd frame does not outvote
