@@ -80,7 +80,7 @@ def test_dwell_tolerates_short_wobble_but_not_a_move():
     sel = DwellSelector(dwell_frames=4, tolerance=1)
     seq = ["mug", "mug", "knife", "knife", "knife", "knife", "knife"]
     out = [sel.update(o) for o in seq]
-    assert "mug" not in out and out[-1] == "knife" or out[-2] == "knife"
+    assert out == [None] * 5 + ["knife", None]   # knife takes over with its frames 3 and 4
     assert sel.attention == ["knife"]
 
 
