@@ -33,7 +33,7 @@ import random
 import statistics
 import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
@@ -51,12 +51,13 @@ def measurement(name: str):
 
 @dataclass
 class BenchContext:
-    """What the measurements share: the rule base directory, repeat counts, a scratch dir."""
+    """What the measurements share: a scratch dir (the caller's: :func:`run` makes and removes
+    a temporary one), the rule base directory, repeat counts."""
 
+    scratch: Path                         # where measurements write (kept: the caller owns it)
     logic: object = None                  # rule base directory (None: the stock one)
     quick: bool = False                   # fewer repeats (tests, smoke runs)
     seed: int = 0
-    scratch: Path = field(default_factory=lambda: Path(tempfile.mkdtemp(prefix="intent-bench-")))
     _rulebase: object = None
     _flagship: str | None = None
 
