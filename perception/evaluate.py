@@ -114,12 +114,13 @@ def pixel_scores(net, data, labels: LabelSpace, limit: int = 200) -> dict:
 
 def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
              config: EvalConfig = EvalConfig(), allowed_parts=None, progress=None,
-             detector=None, class_vote: bool = True) -> dict:
+             detector=None, class_vote: bool = True, second_look: bool = True) -> dict:
     """Run the protocol of the module docstring on ``n`` fresh scenes; return the figures.
 
     ``detector``: the :class:`~perception.laser.SpotDetector` to use (default: its defaults
     with the predictor's spot verifier), e.g. to compare detector settings on the same scenes;
-    ``class_vote``: the perceiver's (:class:`~perception.pipeline.Perceiver`).
+    ``class_vote``: the perceiver's (:class:`~perception.pipeline.Perceiver`);
+    ``second_look``: use the predictor's second look, if it has one.
     """
     from perception.pipeline import Perceiver
     from robot.world import build_world
@@ -143,7 +144,8 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         path, style, target = _laser_plan(rng, truth_obj, labels, synth, config)
         perceiver = Perceiver(predictor, detector=detector, dwell_frames=config.dwell_frames,
                               tolerance=config.tolerance, allowed_parts=allowed_parts,
-                              class_vote=class_vote)
+                              class_vote=class_vote,
+                              second_look=second_look)
         sigma = float(rng.uniform(0.0, 6.0))
         oracle = DwellSelector(config.dwell_frames, config.tolerance)
         visible_oracle = DwellSelector(config.dwell_frames, config.tolerance)
@@ -197,6 +199,7 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         "laser_hit_rate": hits / targets if targets else 0.0,
         "fps": frames_done / busy if busy > 0 else 0.0,
         "n": n,
+        "second_look": bool(second_look and getattr(predictor, "second_look", None) is not None),
         "seeds": [evaluation_seeds(seed, n).start, evaluation_seeds(seed, n).stop],
         "frames": frames_done,
         "object_instances": len(votes),

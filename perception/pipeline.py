@@ -4,10 +4,13 @@ Per frame (:meth:`Perceiver.observe`): find the laser spot (:class:`~perception.
 SpotDetector`, told where the last frame's spot was: tracking hysteresis); if there is
 exactly one, run the network (:class:`~perception.predictor.Predictor`), take the object
 instance under the spot (:func:`~perception.scene_builder.instance_region`), name it by the
-class voted over the frames the spot has stayed on that instance (:class:`ClassVote`), and
+class voted over the frames the spot has stayed on that instance (:class:`ClassVote`; the
+evidence is the network's and, if the weights have one, the second look's), and
 feed the name — or None for no spot, two spots, or a spot on the background — to the
 :class:`~perception.laser.DwellSelector`. An object's part and object confidences are
-averaged over the frames the spot was on it. :meth:`Perceiver.scene` lists the selected
+averaged over the frames the spot was on it; with a second look
+(:mod:`perception.second_look`), a frame's object confidence is the weighted mean of the
+network's and the second look's probability of the class, ``(v_t(c) + w·q_t(c)) / (1 + w)``. :meth:`Perceiver.scene` lists the selected
 objects in the order they were selected.
 """
 from __future__ import annotations
@@ -63,21 +66,28 @@ class ClassVote:
     over the frames since the vote began. The vote begins afresh when the spot is on another
     instance: ``|M_t ∩ M_prev| < min_overlap · min(|M_t|, |M_prev|)`` for the last mask
     ``M_prev`` (frames without an instance between the two do not break it: a missed spot).
+
+    With the second look (:mod:`perception.second_look`), its class distribution ``q_t`` of
+    the frame's instance joins the vote: ``v_t(c) + look_weight · q_t(c)``.
     """
 
-    def __init__(self, min_overlap: float = 0.5):
+    def __init__(self, min_overlap: float = 0.5, look_weight: float = 1.0):
         self.min_overlap = min_overlap
+        self.look_weight = look_weight
         self._sum: np.ndarray | None = None
         self._mask: np.ndarray | None = None
 
-    def update(self, object_prob: np.ndarray, mask: np.ndarray) -> int:
-        """Add one frame's instance (H×W×(1+n) probabilities, its H×W bool mask); return ĉ."""
-        v = object_prob[mask].mean(axis=0)
+    def update(self, object_prob: np.ndarray, mask: np.ndarray, look: np.ndarray | None = None) -> int:
+        """Add one frame's instance (H×W×(1+n) probabilities, its H×W bool mask, and the second
+        look's n class probabilities if any); return ĉ (1-based)."""
+        v = object_prob[mask].mean(axis=0)[1:]
+        if look is not None:
+            v = v + self.look_weight * look
         if self._mask is None or not self._same_instance(mask):
             self._sum = np.zeros_like(v)
         self._sum += v
         self._mask = mask
-        return int(np.argmax(self._sum[1:]) + 1)
+        return int(np.argmax(self._sum) + 1)
 
     def _same_instance(self, mask: np.ndarray) -> bool:
         smaller = min(int(mask.sum()), int(self._mask.sum()))
@@ -89,12 +99,15 @@ class Perceiver:
 
     ``allowed_parts(object) -> parts`` (e.g. a rule base's ``default_parts``) restricts the
     reported parts to those the ontology gives the object. ``class_vote=False`` names each
-    frame's instance by its own majority class (no :class:`ClassVote`).
+    frame's instance by its own evidence (no :class:`ClassVote` over frames).
+    ``second_look``: True for the predictor's :class:`~perception.second_look.SecondLook`
+    (the one trained with its weights, if any), False or None for none, or an object with
+    its ``probabilities(rgb, object_prob, mask, x, y)``; ``look_weight`` is its weight in the vote.
     """
 
     def __init__(self, predictor, detector: SpotDetector | None = None, dwell_frames: int = 5,
                  tolerance: int = 2, allowed_parts=None, rules: InstanceRules = InstanceRules(),
-                 class_vote: bool = True):
+                 class_vote: bool = True, second_look=True, look_weight: float = 1.0):
         self.predictor = predictor
         if detector is None:   # the spot verifier shipped with the weights, if any
             detector = SpotDetector(verifier=getattr(predictor, "spot_verifier", None))
@@ -104,7 +117,11 @@ class Perceiver:
         self.rules = rules
         self._seen: dict[str, _Running] = {}
         self.track = SpotTrack(detector.track_frames)   # the tracking hint (laser module)
-        self.vote = ClassVote() if class_vote else None
+        if second_look is True:
+            second_look = getattr(predictor, "second_look", None)
+        self.second_look = second_look or None
+        self.look_weight = look_weight
+        self.vote = ClassVote(look_weight=look_weight) if class_vote else None
 
     @property
     def attention(self) -> tuple[str, ...]:
@@ -121,10 +138,19 @@ class Perceiver:
             region = instance_region(prediction, s.x, s.y, self.rules)
             if region is not None:
                 c, mask = region
-                if self.vote is not None:
-                    c = self.vote.update(prediction.object_prob, mask)
+                look = (None if self.second_look is None
+                        else self.second_look.probabilities(rgb, prediction.object_prob,
+                                                            mask, s.x, s.y))
+                # without the vote, the frame's own evidence decides (a vote of one frame)
+                vote = self.vote if self.vote is not None else ClassVote(look_weight=self.look_weight)
+                confidence = None
+                if self.vote is not None or look is not None:
+                    c = vote.update(prediction.object_prob, mask, look)
+                if look is not None:   # the frame's evidence for c, network and second look
+                    network = float(prediction.object_prob[..., c][mask].mean())
+                    confidence = (network + self.look_weight * look[c - 1]) / (1 + self.look_weight)
                 instance = describe_instance(prediction, c, mask, self.predictor.labels,
-                                             self.allowed_parts, self.rules)
+                                             self.allowed_parts, self.rules, confidence)
         pointed = instance.name if instance is not None else None
         if instance is not None:
             self._seen.setdefault(instance.name, _Running()).add(instance)

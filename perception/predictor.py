@@ -47,6 +47,7 @@ class Predictor:
 
         from perception import model as model_mod
 
+        from perception.second_look import SecondLook
         from perception.spot_verifier import SpotVerifier
 
         torch.set_num_threads(max(1, int(threads)))
@@ -55,6 +56,8 @@ class Predictor:
         #: the laser-spot verifier trained with these weights (None if the folder has none)
         self.spot_verifier = SpotVerifier.load(directory)
         self.labels = LabelSpace(tuple(self.meta.objects), tuple(self.meta.parts))
+        #: the second-look classifier trained on these weights' masks (None if none)
+        self.second_look = SecondLook.load(directory, len(self.meta.objects))
         self._torch = torch
         self._to_tensor = model_mod.to_tensor
 
@@ -70,6 +73,7 @@ class Predictor:
         self.meta = model_mod.ModelMeta(list(labels.objects), list(labels.parts), tuple(input_hw))
         self.labels = labels
         self.spot_verifier = None
+        self.second_look = None
         self._torch = torch
         self._to_tensor = model_mod.to_tensor
         return self

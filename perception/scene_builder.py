@@ -82,11 +82,14 @@ def instance_region(prediction, x: float, y: float,
 
 
 def describe_instance(prediction, c: int, mask: np.ndarray, labels: LabelSpace,
-                      allowed_parts=None, rules: InstanceRules = InstanceRules()) -> ObjectInstance:
+                      allowed_parts=None, rules: InstanceRules = InstanceRules(),
+                      confidence: float | None = None) -> ObjectInstance:
     """The instance of class ``c`` (1-based object class) over ``mask``: its confidence (the
-    mean probability of ``c`` over the mask) and parts (module docstring)."""
+    mean probability of ``c`` over the mask, unless the caller has a better one) and parts
+    (module docstring)."""
     name = labels.object_name(c)
-    confidence = float(prediction.object_prob[..., c][mask].mean())
+    if confidence is None:
+        confidence = float(prediction.object_prob[..., c][mask].mean())
     parts: dict[str, float] = {}
     part_classes = prediction.parts
     area = int(mask.sum())

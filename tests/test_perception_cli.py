@@ -79,7 +79,7 @@ def test_train_perception_skip_network_retrains_only_the_verifier(tmp_path):
         shutil.copy(DEFAULT_WEIGHTS / name, tmp_path / name)
     before = (tmp_path / "model.pt").read_bytes()
     out = intent("train-perception", "--n", "6", "--skip-network", "--verifier-epochs", "1",
-                 "--out", str(tmp_path), "--json")
+                 "--skip-second-look", "--out", str(tmp_path), "--json")
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout)
     assert summary["spot_verifier"]["positives"] > 0 and (tmp_path / "spot.pt").is_file()
@@ -88,5 +88,32 @@ def test_train_perception_skip_network_retrains_only_the_verifier(tmp_path):
     assert record["candidates"] == summary["spot_verifier"]["candidates"]
     assert record["replaced"] == json.loads(
         (DEFAULT_WEIGHTS / "model.json").read_text())["training"]["spot_verifier"]
-    both = intent("train-perception", "--skip-network", "--skip-verifier", "--out", str(tmp_path))
-    assert both.returncode == 2 and "nothing to train" in both.stderr
+    none = intent("train-perception", "--skip-network", "--skip-verifier", "--skip-second-look",
+                  "--out", str(tmp_path))
+    assert none.returncode == 2 and "nothing to train" in none.stderr
+
+
+def test_train_perception_second_look_alone_keeps_the_network_and_records_the_run(tmp_path):
+    """--skip-network --skip-verifier trains only the second look, on the masks of the
+    network in --out; a network trained anew with --skip-second-look removes the stale one."""
+    import shutil
+
+    for name in ("model.pt", "model.json", "spot.pt"):
+        shutil.copy(DEFAULT_WEIGHTS / name, tmp_path / name)
+    before = {n: (tmp_path / n).read_bytes() for n in ("model.pt", "spot.pt")}
+    out = intent("train-perception", "--n", "6", "--skip-network", "--skip-verifier",
+                 "--second-look-epochs", "1", "--out", str(tmp_path), "--json")
+    assert out.returncode == 0, out.stderr
+    look = json.loads(out.stdout)["second_look"]
+    assert look["windows"] >= 6 and look["epochs"] == 1 and look["per_view"] == 2
+    assert {n: (tmp_path / n).read_bytes() for n in before} == before
+    record = json.loads((tmp_path / "model.json").read_text())["training"]["second_look"]
+    assert record["windows"] == look["windows"]
+    from perception.predictor import Predictor
+
+    assert Predictor(tmp_path).second_look is not None
+    again = intent("train-perception", "--n", "6", "--epochs", "1", "--skip-verifier",
+                   "--skip-second-look", "--init", str(tmp_path), "--out", str(tmp_path))
+    assert again.returncode == 0, again.stderr
+    assert "second_look.pt" in again.stderr and not (tmp_path / "second_look.pt").exists()
+    assert Predictor(tmp_path).second_look is None

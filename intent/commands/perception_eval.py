@@ -13,6 +13,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--frames", type=int, default=12, help="frames per laser trial (default 12)")
     parser.add_argument("--threads", type=int, default=1,
                         help="torch threads (default 1: faster than 2 on a busy machine)")
+    parser.add_argument("--no-second-look", action="store_true",
+                        help="name objects by the network alone (ignore the weights' second look)")
 
 
 def _allowed_parts(logic):
@@ -44,12 +46,13 @@ def run(args) -> int:
             print(f"  {i}/{args.n} scenes", file=sys.stderr, flush=True)
 
     figures = evaluate(predictor, args.n, args.seed, config=config,
-                       allowed_parts=_allowed_parts(args.logic), progress=tick)
+                       allowed_parts=_allowed_parts(args.logic), progress=tick,
+                       second_look=not args.no_second_look)
     if args.json:
         print(json.dumps(figures))
         return 0
     print(f"held-out scenes {figures['n']} (seeds {figures['seeds'][0]}..{figures['seeds'][1] - 1}), "
-          f"{figures['frames']} frames")
+          f"{figures['frames']} frames, second look {'on' if figures['second_look'] else 'off'}")
     for key in ("object_accuracy", "part_miou", "laser_hit_rate", "oracle_hit_rate", "pointed_accuracy",
                 "false_selection_rate", "spot_detection_rate", "fps"):
         print(f"  {key:22s} {figures[key]:.3f}")
