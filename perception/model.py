@@ -88,6 +88,25 @@ class PartSegNet(nn.Module):
         return self.object_head(x), self.part_head(x)
 
 
+def fold_batch_norm(module: nn.Module) -> nn.Module:
+    """Fold every batch norm that follows a convolution in a ``Sequential`` into that
+    convolution, in place (inference only: the running statistics become the conv's weights
+    and bias, ``w' = w·γ/σ``, ``b' = (b − μ)·γ/σ + β``); the same outputs up to rounding, one
+    pass over the feature map fewer per block. Returns ``module``, in eval mode."""
+    from torch.nn.utils.fusion import fuse_conv_bn_eval
+
+    module.eval()
+    for child in module.modules():
+        if not isinstance(child, nn.Sequential):
+            continue
+        layers = list(child)
+        for i in range(len(layers) - 1):
+            if isinstance(layers[i], nn.Conv2d) and isinstance(layers[i + 1], nn.BatchNorm2d):
+                child[i] = fuse_conv_bn_eval(layers[i], layers[i + 1])
+                child[i + 1] = nn.Identity()
+    return module
+
+
 def to_tensor(images: np.ndarray) -> torch.Tensor:
     """``N×H×W×3`` uint8 → ``N×3×H×W`` float in [−1, 1]."""
     t = torch.from_numpy(np.ascontiguousarray(images)).permute(0, 3, 1, 2).float()

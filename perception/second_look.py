@@ -135,7 +135,9 @@ class SecondLook:
         except Exception as exc:  # torch raises many types for a bad file
             raise PerceptionError(f"{path}: not second-look weights for {n_classes} "
                                   f"object classes ({exc})") from exc
-        return cls(net, n_classes)
+        from perception.model import fold_batch_norm
+
+        return cls(fold_batch_norm(net), n_classes)
 
     def save(self, directory) -> Path:
         import torch

@@ -19,6 +19,23 @@ def test_heads_have_one_channel_per_class_plus_background():
     assert lo.shape == (2, 4, 32, 48) and lp.shape == (2, 3, 32, 48)
 
 
+def test_folding_batch_norm_keeps_the_outputs_and_drops_the_norms():
+    import copy
+
+    torch.manual_seed(0)
+    net = model_mod.PartSegNet(3, 2, width=4)
+    net.train()
+    for _ in range(3):                                   # running statistics away from 0 / 1
+        net(torch.randn(4, 3, 32, 48) * 2 + 1)
+    net.eval()
+    folded = model_mod.fold_batch_norm(copy.deepcopy(net))
+    assert not any(isinstance(m, torch.nn.BatchNorm2d) for m in folded.modules())
+    x = torch.randn(2, 3, 32, 48)
+    with torch.no_grad():
+        for a, b in zip(net(x), folded(x)):
+            assert torch.allclose(a, b, atol=1e-4)
+
+
 def test_save_load_round_trip_keeps_names_and_outputs(tmp_path):
     meta = model_mod.ModelMeta(list(LABELS.objects), list(LABELS.parts), (32, 48), width=4)
     net = model_mod.build(meta).eval()
