@@ -144,8 +144,7 @@ def evaluate(predictor, n: int, seed: int, synth: SynthConfig = SynthConfig(),
         path, style, target = _laser_plan(rng, truth_obj, labels, synth, config)
         perceiver = Perceiver(predictor, detector=detector, dwell_frames=config.dwell_frames,
                               tolerance=config.tolerance, allowed_parts=allowed_parts,
-                              class_vote=class_vote,
-                              second_look=second_look)
+                              class_vote=class_vote, second_look=second_look)
         sigma = float(rng.uniform(0.0, 6.0))
         oracle = DwellSelector(config.dwell_frames, config.tolerance)
         visible_oracle = DwellSelector(config.dwell_frames, config.tolerance)

@@ -10,8 +10,8 @@ feed the name — or None for no spot, two spots, or a spot on the background �
 :class:`~perception.laser.DwellSelector`. An object's part and object confidences are
 averaged over the frames the spot was on it; with a second look
 (:mod:`perception.second_look`), a frame's object confidence is the weighted mean of the
-network's and the second look's probability of the class, ``(v_t(c) + w·q_t(c)) / (1 + w)``. :meth:`Perceiver.scene` lists the selected
-objects in the order they were selected.
+network's and the second look's probability of the class, ``(v_t(c) + w·q_t(c)) / (1 + w)``.
+:meth:`Perceiver.scene` lists the selected objects in the order they were selected.
 """
 from __future__ import annotations
 
@@ -141,11 +141,12 @@ class Perceiver:
                 look = (None if self.second_look is None
                         else self.second_look.probabilities(rgb, prediction.object_prob,
                                                             mask, s.x, s.y))
-                # without the vote, the frame's own evidence decides (a vote of one frame)
-                vote = self.vote if self.vote is not None else ClassVote(look_weight=self.look_weight)
+                if self.vote is not None:
+                    c = self.vote.update(prediction.object_prob, mask, look)
+                elif look is not None:   # no vote over frames: this frame's evidence decides
+                    c = ClassVote(look_weight=self.look_weight).update(prediction.object_prob,
+                                                                       mask, look)
                 confidence = None
-                if self.vote is not None or look is not None:
-                    c = vote.update(prediction.object_prob, mask, look)
                 if look is not None:   # the frame's evidence for c, network and second look
                     network = float(prediction.object_prob[..., c][mask].mean())
                     confidence = (network + self.look_weight * look[c - 1]) / (1 + self.look_weight)

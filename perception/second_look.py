@@ -12,7 +12,9 @@ frame the spot is on them). The second look is a small classifier that answers o
     → conv 5×5 stride 2 (32) → [conv 3×3, BN, ReLU] × (32 | pool, 64 | pool, 96 | pool, 128)
     → global mean and max → linear → logits over the n object classes (no background)
 
-(about 30 MFLOP a window: some 3 ms on one core, against the network's ~60 ms a frame.)
+(about 53 M multiply-adds a window: ≈ 6 ms on one core, against the network's ≈ 90 ms a
+frame. Measured in session 5 it changed no trial's selection and cost 5 % of the frame
+rate, so the shipped weights have none: docs/perception.md, "Second look".)
 
 It sees what the network said, so it learns where to trust it and where the shape says
 otherwise (trained from pixels alone on the same windows it was right less often than the
@@ -21,15 +23,15 @@ to the class vote of :class:`perception.pipeline.ClassVote`.
 
 Training examples are made the way the perceiver sees objects: on each training view a few
 object instances are chosen (uniformly, not by area, so the table does not dominate), a
-laser spot of random style is drawn on a random pixel of each — in ``interior_share`` of
-them one the whole spot core lies on, as the evaluation's users aim (the rest anywhere on
-the object: a wobbling spot reaches the edges) —, sensor noise is added, the
-trained network runs on that frame and :func:`perception.scene_builder.instance_region`
+laser spot of random style is drawn on a random pixel of each (for ``interior_share`` of
+them a pixel where the whole spot core lies on the object, as the evaluation's users aim;
+for the rest any pixel of it, as a wobbling spot reaches the edges), sensor noise is added,
+the trained network runs on that frame and :func:`perception.scene_builder.instance_region`
 gives the mask M at the spot; the label is the instance's true class. So the classifier
 learns on the network's own masks, errors included — and its training record keeps the
 network's accuracy on the same examples as the baseline. Windows are cut ``MARGIN`` px larger
 and shifted at random by up to that much while training (and flipped left to right). The
-weights (~0.3 MB) are stored as ``second_look.pt`` beside the network's.
+weights (≈ 0.4 MB) are stored as ``second_look.pt`` beside the network's.
 """
 from __future__ import annotations
 
