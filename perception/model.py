@@ -117,14 +117,29 @@ def build(meta: ModelMeta) -> PartSegNet:
     return PartSegNet(len(meta.objects), len(meta.parts), meta.width)
 
 
+def save_state(net: nn.Module, path) -> Path:
+    """Write ``net``'s weights to ``path`` as float16 (to stay small), atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    state = {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save(state, tmp)
+    tmp.replace(path)
+    return path
+
+
+def load_state(net: nn.Module, path) -> nn.Module:
+    """Read weights written by :func:`save_state` into ``net`` (as float32); torch's error
+    for a file that is not such weights, or does not fit ``net``, propagates."""
+    state = torch.load(path, map_location="cpu", weights_only=True)
+    net.load_state_dict({k: v.float() if v.is_floating_point() else v for k, v in state.items()})
+    return net
+
+
 def save(net: PartSegNet, meta: ModelMeta, directory) -> Path:
     """Write the weights (float16, to stay small) and their meta JSON into ``directory``."""
     directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    state = {k: (v.half() if v.is_floating_point() else v) for k, v in net.state_dict().items()}
-    tmp = directory / (WEIGHTS_FILE + ".tmp")
-    torch.save(state, tmp)
-    tmp.replace(directory / WEIGHTS_FILE)
+    save_state(net, directory / WEIGHTS_FILE)
     save_meta(meta, directory)
     return directory
 
@@ -150,9 +165,7 @@ def load(directory) -> tuple[PartSegNet, ModelMeta]:
     meta = load_meta(directory)
     net = build(meta)
     try:
-        state = torch.load(weights_path, map_location="cpu", weights_only=True)
-        net.load_state_dict({k: v.float() if v.is_floating_point() else v
-                             for k, v in state.items()})
+        load_state(net, weights_path)
     except Exception as exc:  # torch raises many types for a bad file
         raise PerceptionError(f"{weights_path}: weights do not match {META_FILE} ({exc})") from exc
     net.eval()

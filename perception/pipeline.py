@@ -74,6 +74,8 @@ class ClassVote:
     def __init__(self, min_overlap: float = 0.5, look_weight: float = 1.0):
         self.min_overlap = min_overlap
         self.look_weight = look_weight
+        #: the last frame's evidence ``v_t(c) + look_weight · q_t(c)`` (index c − 1)
+        self.frame: np.ndarray | None = None
         self._sum: np.ndarray | None = None
         self._mask: np.ndarray | None = None
 
@@ -83,6 +85,7 @@ class ClassVote:
         v = object_prob[mask].mean(axis=0)[1:]
         if look is not None:
             v = v + self.look_weight * look
+        self.frame = v
         if self._mask is None or not self._same_instance(mask):
             self._sum = np.zeros_like(v)
         self._sum += v
@@ -141,15 +144,14 @@ class Perceiver:
                 look = (None if self.second_look is None
                         else self.second_look.probabilities(rgb, prediction.object_prob,
                                                             mask, s.x, s.y))
-                if self.vote is not None:
-                    c = self.vote.update(prediction.object_prob, mask, look)
-                elif look is not None:   # no vote over frames: this frame's evidence decides
-                    c = ClassVote(look_weight=self.look_weight).update(prediction.object_prob,
-                                                                       mask, look)
+                vote = self.vote
+                if vote is None and look is not None:   # no vote over frames: this frame decides
+                    vote = ClassVote(look_weight=self.look_weight)
                 confidence = None
-                if look is not None:   # the frame's evidence for c, network and second look
-                    network = float(prediction.object_prob[..., c][mask].mean())
-                    confidence = (network + self.look_weight * look[c - 1]) / (1 + self.look_weight)
+                if vote is not None:
+                    c = vote.update(prediction.object_prob, mask, look)
+                    if look is not None:   # the frame's evidence for c, network and second look
+                        confidence = float(vote.frame[c - 1]) / (1 + self.look_weight)
                 instance = describe_instance(prediction, c, mask, self.predictor.labels,
                                              self.allowed_parts, self.rules, confidence)
         pointed = instance.name if instance is not None else None

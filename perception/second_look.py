@@ -124,34 +124,22 @@ class SecondLook:
     @classmethod
     def load(cls, directory, n_classes: int) -> "SecondLook | None":
         """The second look in ``directory``, or None if it has none."""
-        import torch
+        from perception.model import fold_batch_norm, load_state
 
         path = Path(directory) / WEIGHTS_FILE
         if not path.is_file():
             return None
-        net = _net(n_classes)
         try:
-            state = torch.load(path, map_location="cpu", weights_only=True)
-            net.load_state_dict({k: v.float() if v.is_floating_point() else v
-                                 for k, v in state.items()})
+            net = load_state(_net(n_classes), path)
         except Exception as exc:  # torch raises many types for a bad file
             raise PerceptionError(f"{path}: not second-look weights for {n_classes} "
                                   f"object classes ({exc})") from exc
-        from perception.model import fold_batch_norm
-
         return cls(fold_batch_norm(net), n_classes)
 
     def save(self, directory) -> Path:
-        import torch
+        from perception.model import save_state
 
-        path = Path(directory) / WEIGHTS_FILE
-        path.parent.mkdir(parents=True, exist_ok=True)
-        state = {k: (v.half() if v.is_floating_point() else v)
-                 for k, v in self.net.state_dict().items()}
-        tmp = path.with_name(WEIGHTS_FILE + ".tmp")
-        torch.save(state, tmp)
-        tmp.replace(path)
-        return path
+        return save_state(self.net, Path(directory) / WEIGHTS_FILE)
 
     def probabilities(self, rgb: np.ndarray, object_prob: np.ndarray, mask: np.ndarray,
                       x: float, y: float) -> np.ndarray:

@@ -59,23 +59,17 @@ class SpotVerifier:
     @classmethod
     def load(cls, directory) -> "SpotVerifier | None":
         """The verifier in ``directory``, or None if it has none."""
-        import torch
+        from perception.model import load_state
 
         path = Path(directory) / WEIGHTS_FILE
         if not path.is_file():
             return None
-        net = _net()
-        state = torch.load(path, map_location="cpu", weights_only=True)
-        net.load_state_dict({k: v.float() for k, v in state.items()})
-        return cls(net)
+        return cls(load_state(_net(), path))
 
     def save(self, directory) -> Path:
-        import torch
+        from perception.model import save_state
 
-        path = Path(directory) / WEIGHTS_FILE
-        path.parent.mkdir(parents=True, exist_ok=True)
-        torch.save({k: v.half() for k, v in self.net.state_dict().items()}, path)
-        return path
+        return save_state(self.net, Path(directory) / WEIGHTS_FILE)
 
     def logits(self, rgb: np.ndarray, points) -> np.ndarray:
         """Log-odds that each candidate point is a laser spot."""

@@ -53,6 +53,10 @@ def test_the_second_look_joins_the_vote_by_its_weight(vote):
         for frame in frames_pointing([((25, 45), 5)], np.random.default_rng(1)):
             perceiver.observe(frame)
         assert perceiver.attention == (expected,) and look.calls == 5
+        # the confidence is the frame's evidence for the class: (v + w·q) / (1 + w)
+        v, q = (0.05, 1.0) if expected == "toolY" else (0.9, 0.0)
+        assert perceiver.scene()["objects"][0]["confidence"] == pytest.approx(
+            (v + weight * q) / (1 + weight), abs=1e-3)
 
 
 def test_without_a_second_look_the_network_decides():
