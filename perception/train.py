@@ -11,7 +11,11 @@ probability ``spot_on_object_p``), and pixels within ``SPOT_LOSS_RADIUS`` of any
 ``spot_loss_weight`` times more in the loss: the network learns to see the surface through
 the laser's glare, where a plain average over the crop would let it ignore a few hundred
 pixels. (Measured before this: with the laser drawn, the class under the spot was right in
-85 % of frames, against 95 % on the same frames without it.)
+85 % of frames, against 95 % on the same frames without it.) A random object pixel is on
+the table most of the time, so with probability ``balanced_spot_p`` a crop instead gets its
+extra spot on an object class drawn uniformly from those in the view
+(:func:`balanced_centre`), and the crop is placed about it: thin tools get spots as often
+as the table does.
 
 Loss: the sum of two pixel-wise cross-entropies, object head and part head, each with class
 weights ``w_c = (f_c / max f)^(−1/2)`` from the class frequencies ``f_c`` of the training
@@ -59,6 +63,7 @@ class TrainConfig:
     extra_spot_p: float = 0.7       # a crop gets one more laser spot (see the module docstring)
     spot_on_object_p: float = 0.85  # ... on an object pixel, else anywhere in the crop
     spot_loss_weight: float = 4.0   # pixel weight near a spot
+    balanced_spot_p: float = 0.0    # a crop is placed about a spot on a class-balanced object
 
 
 @dataclass
@@ -98,6 +103,27 @@ def class_weights(labels: np.ndarray, n_classes: int) -> np.ndarray:
     return w.astype(np.float32)
 
 
+def balanced_centre(objects: np.ndarray, rng: np.random.Generator) -> tuple[float, float] | None:
+    """A spot centre (x, y) on an object class drawn uniformly from those in the ``H×W`` label
+    map, on a random pixel of it that is not on its rim (None if the map holds no object).
+
+    Uniform over classes, not pixels: a spot on a random object pixel lands on the table most
+    of the time and on a toothbrush almost never, yet the thin tools are where the class
+    under the spot is hardest (session 6's per-frame misses, docs/perception.md).
+    """
+    import cv2
+
+    counts = np.bincount(objects.ravel())
+    present = np.flatnonzero(counts[1:]) + 1
+    if not len(present):
+        return None
+    mask = (objects == rng.choice(present)).astype(np.uint8)
+    inner = cv2.erode(mask, np.ones((3, 3), np.uint8))
+    ys, xs = np.nonzero(inner if inner.any() else mask)
+    i = int(rng.integers(len(xs)))
+    return (xs[i] + rng.uniform(-0.4, 0.4), ys[i] + rng.uniform(-0.4, 0.4))
+
+
 def _batches(data: Dataset, rng: np.random.Generator, config: TrainConfig,
              spot_core_px: tuple[float, float]):
     """Random crops (flipped half the time, with extra spots), their labels and pixel weights."""
@@ -119,12 +145,24 @@ def _batches(data: Dataset, rng: np.random.Generator, config: TrainConfig,
         prt = np.empty((len(idx), ch, cw), np.uint8)
         near = np.zeros((len(idx), ch, cw), np.uint8)
         for j, (k, y, x, f) in enumerate(zip(idx, ys, xs, flip)):
+            balanced = None
+            if config.balanced_spot_p > 0 and rng.random() < config.balanced_spot_p:
+                balanced = balanced_centre(data.objects[k], rng)
+            if balanced is not None:   # the crop about it, the spot anywhere but its rim
+                bx, by = balanced
+                my, mx = min(8, ch // 4), min(8, cw // 4)   # px kept between spot and crop edge
+                y = int(np.clip(by - rng.integers(my, ch - my), 0, h - ch))
+                x = int(np.clip(bx - rng.integers(mx, cw - mx), 0, w - cw))
             sl = (k, slice(y, y + ch), slice(x, x + cw))
             a, b, c = data.images[sl], data.objects[sl], data.parts[sl]
             centres = []
             if np.all(np.isfinite(data.spots[k])):
                 centres.append((data.spots[k][0] - x, data.spots[k][1] - y))
-            if rng.random() < config.extra_spot_p:
+            if balanced is not None:
+                centre = (balanced[0] - x, balanced[1] - y)
+                a = draw_spot(np.ascontiguousarray(a), centre, SpotStyle.random(rng, spot_core_px))
+                centres.append(centre)
+            elif rng.random() < config.extra_spot_p:
                 centre = (random_centre(b, rng) if rng.random() < config.spot_on_object_p
                           else None) or random_centre(b, rng, on_object=False)
                 a = draw_spot(np.ascontiguousarray(a), centre, SpotStyle.random(rng, spot_core_px))

@@ -60,10 +60,14 @@ def test_shipped_weights_are_small_and_name_their_classes():
 def test_train_perception_smoke(tmp_path):
     """A tiny run (6 views, 1 epoch) writes loadable weights with the names beside them."""
     out = intent("train-perception", "--n", "6", "--epochs", "1", "--threads", "1",
-                 "--out", str(tmp_path), "--json")
+                 "--balanced-spots", "0.5", "--out", str(tmp_path), "--json")
     assert out.returncode == 0, out.stderr
     summary = json.loads(out.stdout)
     assert summary["history"] and (tmp_path / "model.pt").is_file()
+    config = json.loads((tmp_path / "model.json").read_text())["training"]["config"]
+    assert config["balanced_spot_p"] == 0.5 and config["n"] == 6
+    bad = intent("train-perception", "--balanced-spots", "1.5", "--out", str(tmp_path))
+    assert bad.returncode == 2 and "--balanced-spots 1.5" in bad.stderr
     from perception.predictor import Predictor
 
     predictor = Predictor(tmp_path, threads=1)

@@ -3,7 +3,7 @@ import numpy as np
 
 from perception.laser import SpotDetector
 from perception.spot_verifier import training_patches
-from perception.train import SPOT_LOSS_RADIUS, Dataset, TrainConfig, _batches
+from perception.train import SPOT_LOSS_RADIUS, Dataset, TrainConfig, _batches, balanced_centre
 
 
 def _dataset(n=4, h=48, w=64):
@@ -73,3 +73,41 @@ def test_random_centre_lands_on_the_object_or_anywhere():
     for _ in range(5):
         x, y = random_centre(labels, rng)
         assert round(x) == 7 and round(y) == 5
+
+
+def _two_objects(n=1, h=64, w=96):
+    """A large object (label 1, the bottom two thirds) and a thin one (label 2, 3×20 px)."""
+    images = np.full((n, h, w, 3), 100, np.uint8)
+    objects = np.zeros((n, h, w), np.uint8)
+    objects[:, h // 3:, :] = 1
+    objects[:, 8:11, 60:80] = 2
+    return Dataset(images, objects, objects.copy(), np.full((n, 2), np.nan))
+
+
+def test_balanced_centre_draws_classes_uniformly_not_pixels():
+    objects = _two_objects().objects[0]
+    rng = np.random.default_rng(0)
+    hit = [objects[int(round(y)), int(round(x))]
+           for x, y in (balanced_centre(objects, rng) for _ in range(600))]
+    counts = np.bincount(hit, minlength=3)
+    assert counts[0] == 0                            # always on an object
+    assert 240 <= counts[2] <= 360                   # the thin one half the time (0.6 % of pixels)
+    assert balanced_centre(np.zeros((8, 8), np.uint8), rng) is None
+
+
+def test_balanced_crops_hold_the_spot_on_the_drawn_class():
+    data = _two_objects(n=8)
+    config = TrainConfig(batch=8, crop=(32, 48), extra_spot_p=0.0, balanced_spot_p=1.0)
+    classes = set()
+    for seed in range(4):
+        img, obj, _, weight = next(_batches(data, np.random.default_rng(seed), config, (1.0, 1.2)))
+        for j in range(8):
+            heavy = weight[j] > 1
+            assert heavy.any()                         # every crop holds its spot
+            ys, xs = np.nonzero(heavy)
+            under = obj[j][int(round(ys.mean())), int(round(xs.mean()))]
+            if 0 < xs.mean() < 47 and 0 < ys.mean() < 31:   # not clipped by the crop's edge
+                assert under > 0
+                classes.add(int(under))
+    assert classes == {1, 2}                           # both objects get spots
+

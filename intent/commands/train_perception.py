@@ -18,6 +18,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--init", default=None,
                         help="continue training from the weights in this directory")
     parser.add_argument("--lr", type=float, default=3e-3, help="peak learning rate (default 3e-3)")
+    parser.add_argument("--balanced-spots", type=float, default=0.0, metavar="P",
+                        help="share of crops placed about a spot on an object class drawn "
+                             "uniformly from the view's (default 0: spots on random pixels)")
     parser.add_argument("--skip-verifier", action="store_true",
                         help="keep the spot verifier already in --out (with --init)")
     parser.add_argument("--skip-network", action="store_true",
@@ -57,6 +60,8 @@ def run(args) -> int:
         raise PerceptionError("--skip-network, --skip-verifier and --skip-second-look: nothing to train")
     if args.second_look_epochs < 1 or args.second_look_per_view < 1:
         raise PerceptionError("--second-look-epochs and --second-look-per-view: must be ≥ 1")
+    if not 0.0 <= args.balanced_spots <= 1.0:
+        raise PerceptionError(f"--balanced-spots {args.balanced_spots}: must be in [0, 1]")
     if args.threads < 1:
         raise PerceptionError(f"--threads {args.threads}: must be ≥ 1")
 
@@ -66,7 +71,8 @@ def run(args) -> int:
     labels = LabelSpace.from_world_assets()
     synth = SynthConfig()
     config = TrainConfig(n=args.n, epochs=args.epochs, seed=args.seed, threads=args.threads,
-                         time_limit_s=args.time_limit, lr=args.lr)
+                         time_limit_s=args.time_limit, lr=args.lr,
+                         balanced_spot_p=args.balanced_spots)
     out = args.out or DEFAULT_WEIGHTS
     data = load_or_render(args.cache, args.n, args.seed, labels, synth, progress=say)
     import torch
