@@ -148,7 +148,7 @@ def _batches(data: Dataset, rng: np.random.Generator, config: TrainConfig,
             balanced = None
             if config.balanced_spot_p > 0 and rng.random() < config.balanced_spot_p:
                 balanced = balanced_centre(data.objects[k], rng)
-            if balanced is not None:   # the crop about it, the spot anywhere but its rim
+            if balanced is not None:   # the crop placed about the spot, which is then drawn
                 bx, by = balanced
                 my, mx = min(8, ch // 4), min(8, cw // 4)   # px kept between spot and crop edge
                 y = int(np.clip(by - rng.integers(my, ch - my), 0, h - ch))
