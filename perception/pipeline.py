@@ -25,6 +25,14 @@ from perception.scene_builder import (InstanceRules, ObjectInstance, describe_in
                                       instance_region)
 
 
+#: px (h, w): the network runs on this window about the spot, not on the whole frame. It is
+#: the size of the training crops, holds any object but the table and the chair (≤ 64 px long
+#: at 240×192) around a spot on it, and costs 0.44 of a 240×192 frame. Measured on validation
+#: seeds 1, 2, 4 and 5 (635 aimed trials): the same hits and false selections as the whole
+#: frame (docs/perception.md, "The network on a window").
+WINDOW = (128, 160)
+
+
 @dataclass
 class FrameResult:
     """What one frame told the perceiver."""
@@ -110,7 +118,8 @@ class Perceiver:
 
     def __init__(self, predictor, detector: SpotDetector | None = None, dwell_frames: int = 5,
                  tolerance: int = 2, allowed_parts=None, rules: InstanceRules = InstanceRules(),
-                 class_vote: bool = True, second_look=True, look_weight: float = 1.0):
+                 class_vote: bool = True, second_look=True, look_weight: float = 1.0,
+                 window: tuple[int, int] | None = WINDOW):
         self.predictor = predictor
         if detector is None:   # the spot verifier shipped with the weights, if any
             detector = SpotDetector(verifier=getattr(predictor, "spot_verifier", None))
@@ -125,6 +134,7 @@ class Perceiver:
         self.second_look = second_look or None
         self.look_weight = look_weight
         self.vote = ClassVote(look_weight=look_weight) if class_vote else None
+        self.window = window
 
     @property
     def attention(self) -> tuple[str, ...]:
@@ -137,7 +147,8 @@ class Perceiver:
         instance = None
         if reading.spot is not None:   # the network only runs when there is a spot to look under
             s = reading.spot
-            prediction = self.predictor.predict(rgb)
+            prediction = (self.predictor.predict(rgb) if self.window is None
+                          else self.predictor.predict_window(rgb, s.x, s.y, self.window))
             region = instance_region(prediction, s.x, s.y, self.rules)
             if region is not None:
                 c, mask = region

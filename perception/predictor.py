@@ -94,3 +94,29 @@ class Predictor:
             po = cv2.resize(po, (w, h), interpolation=cv2.INTER_LINEAR)
             pp = cv2.resize(pp, (w, h), interpolation=cv2.INTER_LINEAR)
         return Prediction(np.ascontiguousarray(po), np.ascontiguousarray(pp))
+
+    def predict_window(self, image, x: float, y: float, size: tuple[int, int]) -> Prediction:
+        """The network on the ``size`` (h, w) window of the frame about (x, y), shifted to lie
+        inside the frame; outside the window every pixel is background (probability 1).
+
+        The network is fully convolutional and was trained on crops of this kind, so a window
+        about the laser spot gives the attended object's maps at a fraction of a whole frame's
+        cost (a 128×160 window is 0.44 of 192×240). A frame of another size than the network's
+        input, or smaller than the window, is predicted whole (:meth:`predict`).
+        """
+        rgb = as_rgb_uint8(image)
+        h, w = rgb.shape[:2]
+        wh, ww = size
+        if (h, w) != tuple(self.meta.input_hw) or wh > h or ww > w:
+            return self.predict(rgb)
+        y0 = int(np.clip(round(y) - wh // 2, 0, h - wh))
+        x0 = int(np.clip(round(x) - ww // 2, 0, w - ww))
+        with self._torch.inference_mode():
+            lo, lp = self.net(self._to_tensor(rgb[None, y0:y0 + wh, x0:x0 + ww]))
+            maps = []
+            for logits in (lo, lp):
+                full = np.zeros((h, w, logits.shape[1]), np.float32)
+                full[..., 0] = 1.0
+                full[y0:y0 + wh, x0:x0 + ww] = self._torch.softmax(logits[0], 0).permute(1, 2, 0).numpy()
+                maps.append(full)
+        return Prediction(*maps)

@@ -165,6 +165,9 @@ def test_perceiver_passes_the_last_spot_as_tracking_hint():
             return Prediction(np.eye(2, dtype=np.float32)[np.zeros((h, w), int)],
                               np.eye(2, dtype=np.float32)[np.zeros((h, w), int)])
 
+        def predict_window(self, rgb, x, y, size):
+            return self.predict(rgb)
+
     style = SpotStyle("green", 2.5, 4.5, 0.85, 0.8)
     frames = [draw_spot(grey(), (60, 50), style), draw_spot(grey(), (62, 51), style),
               grey(), draw_spot(grey(), (62, 51), style)]

@@ -87,3 +87,23 @@ def test_a_few_training_steps_fit_a_fixed_batch():
         opt.step()
         losses.append(float(loss.detach()))
     assert losses[-1] < 0.5 * losses[0]
+
+
+def test_a_window_about_the_spot_is_the_network_on_that_crop_and_background_elsewhere(tmp_path):
+    meta = model_mod.ModelMeta(list(LABELS.objects), list(LABELS.parts), (64, 96), width=4)
+    model_mod.save(model_mod.build(meta).eval(), meta, tmp_path)
+    predictor = Predictor(tmp_path, threads=1)
+    frame = np.random.default_rng(0).integers(0, 256, (64, 96, 3), dtype=np.uint8)
+    crop = Predictor.from_net(predictor.net, LABELS, (32, 48)).predict(frame[8:40, 40:88])
+    win = predictor.predict_window(frame, 64.0, 24.0, (32, 48))       # the window 8:40, 40:88
+    assert np.allclose(win.object_prob[8:40, 40:88], crop.object_prob, atol=1e-6)
+    assert np.allclose(win.part_prob[8:40, 40:88], crop.part_prob, atol=1e-6)
+    outside = np.ones((64, 96), bool)
+    outside[8:40, 40:88] = False
+    assert (win.objects[outside] == 0).all() and (win.parts[outside] == 0).all()
+    edge = predictor.predict_window(frame, 95.0, 63.0, (32, 48))       # shifted into the frame
+    assert np.allclose(edge.object_prob[32:, 48:], Predictor.from_net(
+        predictor.net, LABELS, (32, 48)).predict(frame[32:, 48:]).object_prob, atol=1e-6)
+    whole = predictor.predict(frame)                                     # a window too big: whole
+    assert np.array_equal(predictor.predict_window(frame, 10, 10, (80, 96)).object_prob,
+                          whole.object_prob)

@@ -44,6 +44,11 @@ class FakePredictor:
     def predict(self, frame):
         return self.prediction
 
+    def predict_window(self, frame, x, y, size):
+        """The fake's maps are the whole frame's, whatever the window (as the real predictor's
+        are for a frame smaller than the window)."""
+        return self.predict(frame)
+
 
 def test_instance_at_names_object_and_its_parts():
     pred = FakePredictor().prediction
@@ -179,3 +184,25 @@ def test_class_vote_restarts_on_another_instance():
     vote = ClassVote()
     vote.update(prob, obj == 1)
     assert vote.update(flipped, half) == 1               # one odd frame does not outvote
+
+
+def test_the_perceiver_runs_the_network_on_the_window_about_the_spot():
+    from perception.pipeline import WINDOW, Perceiver
+
+    class Recording(FakePredictor):
+        def predict_window(self, frame, x, y, size):
+            self.windows.append((x, y, size))
+            return self.predict(frame)
+
+    fake = Recording()
+    fake.windows = []
+    perceiver = Perceiver(fake, dwell_frames=3)
+    for f in frames_pointing([((25, 45), 4)], np.random.default_rng(5)):
+        r = perceiver.observe(f)
+        if r.reading.spot is not None:
+            assert fake.windows.pop() == (r.reading.spot.x, r.reading.spot.y, WINDOW)
+    assert perceiver.attention == ("cupX",)
+    whole = Perceiver(fake, dwell_frames=3, window=None)   # window=None: the whole frame
+    for f in frames_pointing([((25, 45), 4)], np.random.default_rng(5)):
+        whole.observe(f)
+    assert whole.attention == ("cupX",) and not fake.windows
