@@ -2,8 +2,8 @@
 
 Per frame (:meth:`Perceiver.observe`): find the laser spot (:class:`~perception.laser.
 SpotDetector`, told where the last frame's spot was: tracking hysteresis); if there is
-exactly one, run the network (:class:`~perception.predictor.Predictor`), take the object
-instance under the spot (:func:`~perception.scene_builder.instance_region`), name it by the
+exactly one, run the network (:class:`~perception.predictor.Predictor`) on the ``WINDOW``
+about it, take the object instance under the spot (:func:`~perception.scene_builder.instance_region`), name it by the
 class voted over the frames the spot has stayed on that instance (:class:`ClassVote`; the
 evidence is the network's and, if the weights have one, the second look's), and
 feed the name — or None for no spot, two spots, or a spot on the background — to the
@@ -114,6 +114,8 @@ class Perceiver:
     ``second_look``: True for the predictor's :class:`~perception.second_look.SecondLook`
     (the one trained with its weights, if any), False or None for none, or an object with
     its ``probabilities(rgb, object_prob, mask, x, y)``; ``look_weight`` is its weight in the vote.
+    ``window``: the (h, w) the network sees about the spot (``predictor.predict_window``), or
+    None for the whole frame (``predictor.predict``).
     """
 
     def __init__(self, predictor, detector: SpotDetector | None = None, dwell_frames: int = 5,
