@@ -3,8 +3,9 @@
 Per frame (:meth:`Perceiver.observe`): find the laser spot (:class:`~perception.laser.
 SpotDetector`, told where the last frame's spot was: tracking hysteresis); if there is
 exactly one, run the network (:class:`~perception.predictor.Predictor`) on the ``WINDOW``
-about it, take the object instance under the spot (:func:`~perception.scene_builder.instance_region`), name it by the
-class voted over the frames the spot has stayed on that instance (:class:`ClassVote`; the
+about it, take the object instance under the spot
+(:func:`~perception.scene_builder.instance_region`), name it by the class voted over the
+frames the spot has stayed on that instance (:class:`ClassVote`; the
 evidence is the network's and, if the weights have one, the second look's), and
 feed the name — or None for no spot, two spots, or a spot on the background — to the
 :class:`~perception.laser.DwellSelector`. An object's part and object confidences are
