@@ -86,10 +86,7 @@ class Predictor:
         h, w = rgb.shape[:2]
         th, tw = self.meta.input_hw
         x = rgb if (h, w) == (th, tw) else cv2.resize(rgb, (tw, th), interpolation=cv2.INTER_AREA)
-        with self._torch.inference_mode():
-            lo, lp = self.net(self._to_tensor(x[None]))
-            po = self._torch.softmax(lo[0], 0).permute(1, 2, 0).numpy()
-            pp = self._torch.softmax(lp[0], 0).permute(1, 2, 0).numpy()
+        po, pp = self._softmax_maps(x)
         if (h, w) != (th, tw):
             po = cv2.resize(po, (w, h), interpolation=cv2.INTER_LINEAR)
             pp = cv2.resize(pp, (w, h), interpolation=cv2.INTER_LINEAR)
@@ -111,12 +108,17 @@ class Predictor:
             return self.predict(rgb)
         y0 = int(np.clip(round(y) - wh // 2, 0, h - wh))
         x0 = int(np.clip(round(x) - ww // 2, 0, w - ww))
-        with self._torch.inference_mode():
-            lo, lp = self.net(self._to_tensor(rgb[None, y0:y0 + wh, x0:x0 + ww]))
-            maps = []
-            for logits in (lo, lp):
-                full = np.zeros((h, w, logits.shape[1]), np.float32)
-                full[..., 0] = 1.0
-                full[y0:y0 + wh, x0:x0 + ww] = self._torch.softmax(logits[0], 0).permute(1, 2, 0).numpy()
-                maps.append(full)
+        maps = []
+        for window in self._softmax_maps(rgb[y0:y0 + wh, x0:x0 + ww]):
+            full = np.zeros((h, w, window.shape[2]), np.float32)
+            full[..., 0] = 1.0
+            full[y0:y0 + wh, x0:x0 + ww] = window
+            maps.append(full)
         return Prediction(*maps)
+
+    def _softmax_maps(self, rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The network's H×W×C softmax maps (object, part) of one uint8 RGB image."""
+        with self._torch.inference_mode():
+            lo, lp = self.net(self._to_tensor(rgb[None]))
+            return tuple(self._torch.softmax(logits[0], 0).permute(1, 2, 0).numpy()
+                         for logits in (lo, lp))
