@@ -40,7 +40,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.labels import LabelSpace
-from perception.laser import DwellSelector, disc_window, object_at
+from perception.laser import (DWELL_FRAMES, DWELL_TOLERANCE, DwellSelector, disc_window,
+                             object_at)
 from perception.seeds import evaluation_seeds
 from perception.spot import SpotStyle, draw_spot, wobble_path
 from perception.synth import (SceneRenderer, SynthConfig, add_sensor_noise,
@@ -54,8 +55,8 @@ VISIBLE_RISE = 8.0
 @dataclass(frozen=True)
 class EvalConfig:
     frames: int = 12
-    dwell_frames: int = 5
-    tolerance: int = 2
+    dwell_frames: int = DWELL_FRAMES
+    tolerance: int = DWELL_TOLERANCE
     p_target: float = 0.8
     min_object_px: int = 25
     threads: int = 1

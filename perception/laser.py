@@ -317,6 +317,14 @@ def object_at(labels: np.ndarray, x: float, y: float, radius: float = 2.5,
     return int(counts.argmax())
 
 
+#: Frames of dwell that select an object, and the most consecutive frames elsewhere (another
+#: object, the background, no spot found) that do not break a dwell. Tolerance 3 was chosen
+#: on validation (docs/perception.md, "Dwell tolerance"): 618 hits of 635 aimed trials against
+#: 616 for 2, with the same 4 false selections of 165 (tolerance 4: 618 hits, 6 false).
+DWELL_FRAMES = 5
+DWELL_TOLERANCE = 3
+
+
 @dataclass
 class DwellSelector:
     """Selects the object the spot dwells on, tolerating a wobbling hand.
@@ -330,12 +338,12 @@ class DwellSelector:
     One candidate is followed at a time, so a name that flickers in and out of an object's
     frames does not unseat it. When the candidate has been away for more than ``tolerance``
     frames, the newest object observed in those frames takes its place with the frames it was
-    observed in already counted (a run ``bottle ×3, can ×3, bottle ×5`` selects the bottle at
-    its fifth frame, as the rule above says).
+    observed in already counted (with tolerance 2, a run ``bottle ×3, can ×3, bottle ×5``
+    selects the bottle at its fifth frame, as the rule above says).
     """
 
-    dwell_frames: int = 5
-    tolerance: int = 2
+    dwell_frames: int = DWELL_FRAMES
+    tolerance: int = DWELL_TOLERANCE
     attention: list = field(default_factory=list)
     _candidate: object = None
     _count: int = 0

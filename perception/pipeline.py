@@ -21,7 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.frames import as_rgb_uint8
-from perception.laser import DwellSelector, LaserReading, SpotDetector, SpotTrack
+from perception.laser import (DWELL_FRAMES, DWELL_TOLERANCE, DwellSelector, LaserReading,
+                             SpotDetector, SpotTrack)
 from perception.scene_builder import (InstanceRules, ObjectInstance, describe_instance,
                                       instance_region)
 
@@ -119,8 +120,9 @@ class Perceiver:
     None for the whole frame (``predictor.predict``).
     """
 
-    def __init__(self, predictor, detector: SpotDetector | None = None, dwell_frames: int = 5,
-                 tolerance: int = 2, allowed_parts=None, rules: InstanceRules = InstanceRules(),
+    def __init__(self, predictor, detector: SpotDetector | None = None,
+                 dwell_frames: int = DWELL_FRAMES, tolerance: int = DWELL_TOLERANCE,
+                 allowed_parts=None, rules: InstanceRules = InstanceRules(),
                  class_vote: bool = True, second_look=True, look_weight: float = 1.0,
                  window: tuple[int, int] | None = WINDOW):
         self.predictor = predictor

@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from perception.laser import DwellSelector, LaserReading, Spot, SpotDetector, SpotTrack, object_at
+from perception.laser import (DWELL_FRAMES, DWELL_TOLERANCE, DwellSelector, LaserReading, Spot,
+                             SpotDetector, SpotTrack, object_at)
 from perception.spot import SpotStyle, draw_spot, wobble_path
 
 
@@ -82,6 +83,22 @@ def test_dwell_tolerates_short_wobble_but_not_a_move():
     out = [sel.update(o) for o in seq]
     assert out == [None] * 5 + ["knife", None]   # knife takes over with its frames 3 and 4
     assert sel.attention == ["knife"]
+
+
+def test_default_dwell_bridges_three_missed_frames_but_not_four():
+    """The defaults (5 frames, tolerance 3): a validation trial that tolerance 2 lost — the
+    bowl seen in 8 of 12 frames, the spot missed in 3 frames in a row between — selects; a
+    4-frame gap still breaks the dwell."""
+    sel = DwellSelector()
+    assert (sel.dwell_frames, sel.tolerance) == (DWELL_FRAMES, DWELL_TOLERANCE) == (5, 3)
+    seq = ["bowl"] * 3 + [None, "bowl"] + [None] * 3 + ["bowl"] * 4
+    assert [sel.update(o) for o in seq].index("bowl") == 8 and sel.attention == ["bowl"]
+    narrower = DwellSelector(tolerance=2)
+    assert all(narrower.update(o) is None for o in seq) and narrower.attention == []
+    sel = DwellSelector()
+    for o in ["bowl"] * 4 + [None] * 4 + ["bowl"] * 4:
+        sel.update(o)
+    assert sel.attention == []
 
 
 def test_dwell_counts_the_frames_a_newcomer_was_seen_while_taking_over():
