@@ -12,12 +12,14 @@ def intent(*args):
 
 
 def test_perception_eval_json_has_the_spec_keys():
-    out = intent("perception-eval", "--n", "2", "--seed", "7", "--frames", "6", "--json")
+    out = intent("perception-eval", "--n", "2", "--seed", "7", "--frames", "6", "--json",
+                 "--dwell-frames", "4", "--dwell-tolerance", "1")
     assert out.returncode == 0, out.stderr
     figures = json.loads(out.stdout)
     for key in ("object_accuracy", "part_miou", "laser_hit_rate", "fps", "n"):
         assert key in figures
     assert figures["n"] == 2 and figures["frames"] == 12
+    assert figures["dwell"] == {"frames": 4, "tolerance": 1}
     for key in ("object_accuracy", "part_miou", "laser_hit_rate", "oracle_hit_rate",
                 "visible_oracle_hit_rate"):
         assert 0.0 <= figures[key] <= 1.0
@@ -44,7 +46,8 @@ def test_a_spot_on_a_surface_at_the_sensor_ceiling_is_not_visible():
 
 
 def test_perception_eval_bad_options_are_one_line_errors(tmp_path):
-    for args in (["--n", "0"], ["--seed", "-1"], ["--frames", "0"], ["--weights", str(tmp_path)]):
+    for args in (["--n", "0"], ["--seed", "-1"], ["--frames", "0"], ["--weights", str(tmp_path)],
+                 ["--dwell-frames", "0"], ["--dwell-tolerance", "-1"]):
         out = intent("perception-eval", *args)
         assert out.returncode == 2, (args, out.stderr)
         assert out.stderr.startswith("intent: error:") and out.stderr.count("\n") == 1

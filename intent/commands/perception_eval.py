@@ -13,6 +13,12 @@ def add_arguments(parser) -> None:
     parser.add_argument("--frames", type=int, default=12, help="frames per laser trial (default 12)")
     parser.add_argument("--threads", type=int, default=1,
                         help="torch threads (default 1: faster than 2 on a busy machine)")
+    parser.add_argument("--dwell-frames", type=int, default=None,
+                        help="frames of dwell that select an object (default "
+                             "perception.laser.DWELL_FRAMES)")
+    parser.add_argument("--dwell-tolerance", type=int, default=None,
+                        help="most consecutive frames elsewhere that do not break a dwell "
+                             "(default perception.laser.DWELL_TOLERANCE)")
     parser.add_argument("--no-second-look", action="store_true",
                         help="name objects by the network alone (ignore the weights' second look)")
 
@@ -38,8 +44,17 @@ def run(args) -> int:
 
     if args.frames < 1:
         raise PerceptionError(f"--frames {args.frames}: must be ≥ 1")
+    dwell = {}
+    if args.dwell_frames is not None:
+        if args.dwell_frames < 1:
+            raise PerceptionError(f"--dwell-frames {args.dwell_frames}: must be ≥ 1")
+        dwell["dwell_frames"] = args.dwell_frames
+    if args.dwell_tolerance is not None:
+        if args.dwell_tolerance < 0:
+            raise PerceptionError(f"--dwell-tolerance {args.dwell_tolerance}: must be ≥ 0")
+        dwell["tolerance"] = args.dwell_tolerance
     predictor = Predictor(args.weights, threads=args.threads)
-    config = EvalConfig(frames=args.frames, threads=args.threads)
+    config = EvalConfig(frames=args.frames, threads=args.threads, **dwell)
 
     def tick(i: int) -> None:
         if not args.json and (i % 10 == 0 or i == args.n):
@@ -52,7 +67,8 @@ def run(args) -> int:
         print(json.dumps(figures))
         return 0
     print(f"held-out scenes {figures['n']} (seeds {figures['seeds'][0]}..{figures['seeds'][1] - 1}), "
-          f"{figures['frames']} frames, second look {'on' if figures['second_look'] else 'off'}")
+          f"{figures['frames']} frames, second look {'on' if figures['second_look'] else 'off'}, "
+          f"dwell {figures['dwell']['frames']} frames (tolerance {figures['dwell']['tolerance']})")
     for key in ("object_accuracy", "part_miou", "laser_hit_rate", "oracle_hit_rate", "pointed_accuracy",
                 "false_selection_rate", "spot_detection_rate", "fps"):
         print(f"  {key:22s} {figures[key]:.3f}")
