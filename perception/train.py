@@ -158,13 +158,13 @@ def _batches(data: Dataset, rng: np.random.Generator, config: TrainConfig,
             centres = []
             if np.all(np.isfinite(data.spots[k])):
                 centres.append((data.spots[k][0] - x, data.spots[k][1] - y))
+            centre = None   # the crop's extra spot, if it gets one
             if balanced is not None:
                 centre = (balanced[0] - x, balanced[1] - y)
-                a = draw_spot(np.ascontiguousarray(a), centre, SpotStyle.random(rng, spot_core_px))
-                centres.append(centre)
             elif rng.random() < config.extra_spot_p:
                 centre = (random_centre(b, rng) if rng.random() < config.spot_on_object_p
                           else None) or random_centre(b, rng, on_object=False)
+            if centre is not None:
                 a = draw_spot(np.ascontiguousarray(a), centre, SpotStyle.random(rng, spot_core_px))
                 centres.append(centre)
             for cx, cy in centres:
