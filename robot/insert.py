@@ -1,5 +1,11 @@
 """``insertInTo``: lower the held object's tip (its lowest point) into a target's cavity.
 
+An object that fits the opening as it stands (a bottle into a mug) is turned upright and
+lowered bottom first. One that does not (a knife, a toothbrush, a scoop held lying, as they
+were picked from the table) is turned about the TCP until its long axis points straight down,
+the end farther from the grip first, as a person puts a spoon into a cup: lying, its length
+spans the opening and the fingers meet the rim before its tip is in.
+
 The check (SPEC §10): the tip ends inside the target's cavity, ≥ ``INSERT_DEPTH`` below its
 rim. A rim met on the way down is backed off and the tip shifted away from where it
 touched, up to ``INSERT_RETRIES`` times (a peg finding its hole).
@@ -23,6 +29,12 @@ INSERT_BACK = 0.01                # m it rises before trying again
 # m: the held object's tip is its points this close to its lowest one (a flat bottom tilted
 # a few degrees in the grip is still all "tip"; its middle, not its low edge, is aimed)
 TIP_BAND = 0.006
+# m: the height above the tip of the part of the object that goes into the opening (the
+# insertion depth, 3 cm at most, and room to spare); a hammer's head above it may be wide
+INSERT_BAND = 0.05
+# rad: turns about the vertical tried for an object inserted tip down (its wrist pose is
+# free about that axis; the arm reaches some and not others)
+INSERT_YAWS = (0.0, math.pi / 2, -math.pi / 2, math.pi, math.pi / 4, -math.pi / 4)
 
 
 def held_tip(pts: np.ndarray) -> np.ndarray:
@@ -50,26 +62,30 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     # that its own axis stands vertical, its tip is its bottom's middle and its sides
     # clear the rim evenly (a 6 cm bottle has 4 mm to spare in a 6.8 cm mouth).
     upright = _uprighting(tu.world.object_pose(obj)[1][:, 2])
-    tcp_now = tu.arm.tcp_pose()[0]
-    pts = tcp_now + (tu.points(held) - tcp_now) @ upright.T
-    tip_after = held_tip(pts)
-    tip = tcp_now + upright.T @ (tip_after - tcp_now)     # that point of the object now
-    # Horizontal extent of the held object about its tip: it must fit the cavity.
-    width = float(np.max(np.hypot(*(pts[:, :2] - tip_after[:2]).T)))
     rim = t_pos + t_rot @ [0, 0, cavity.rim]
     centre = t_pos + t_rot @ [0, 0, cavity.floor]
     depth = min(0.03, cavity.rim - cavity.floor - 0.005)
     goal = np.array([rim[0], rim[1], rim[2] - depth])
     above = np.array([rim[0], rim[1], rim[2] + 0.04])
-    above_tcp, rot = tcp_for(tu.arm, tip, above, upright)
-    goal_tcp, _ = tcp_for(tu.arm, tip, goal, upright)
-    plan = plan_poses(tu.arm, [("above the opening", above_tcp + [0, 0, 0.03], rot),
-                               ("above the opening", above_tcp, rot),
-                               ("inside", goal_tcp, rot)], label,
-                      held=tu.prim.held_geoms(), free=())
+    plan = None
+    for turn in _turns(tu.points(held), tu.arm.tcp_pose()[0], upright, cavity.radius):
+        tcp_now = tu.arm.tcp_pose()[0]
+        pts = tcp_now + (tu.points(held) - tcp_now) @ turn.T
+        tip = tcp_now + turn.T @ (held_tip(pts) - tcp_now)     # that point of the object now
+        # Horizontal extent of the held object about its tip: it must fit the cavity.
+        width = _width_about_tip(pts)
+        above_tcp, rot = tcp_for(tu.arm, tip, above, turn)
+        goal_tcp, _ = tcp_for(tu.arm, tip, goal, turn)
+        plan = plan_poses(tu.arm, [("above the opening", above_tcp + [0, 0, 0.03], rot),
+                                   ("above the opening", above_tcp, rot),
+                                   ("inside", goal_tcp, rot)], label,
+                          held=tu.prim.held_geoms(), free=(), lines=((0, 2),))
+        if plan.ok:
+            break
     if not plan.ok:
         return Result("insertInTo", False, plan.reason)
-    motion = tu.arm.move_to(above_tcp + [0, 0, 0.03], rot, what="above the opening")
+    # To the planned joints (the line down was checked from them), then straight down.
+    motion = tu.arm.move_joints(plan.joints[0])
     if motion.ok:
         motion = tu.arm.move_line(above_tcp, rot, speed=0.06, what="above the opening")
     if not motion.ok:
@@ -135,6 +151,45 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         return Result("insertInTo", False, f"{label}: {obj} slipped out of the hand; {text}",
                       details)
     return Result("insertInTo", ok, f"{label}: {text}", details)
+
+
+def _width_about_tip(pts: np.ndarray) -> float:
+    """How far a held object's points within ``INSERT_BAND`` above its tip reach sideways
+    (in x, y) from the tip: what must pass the opening."""
+    tip = held_tip(pts)
+    low = pts[pts[:, 2] < tip[2] + INSERT_BAND]
+    return float(np.max(np.hypot(*(low[:, :2] - tip[:2]).T)))
+
+
+def _turns(pts: np.ndarray, tcp: np.ndarray, upright: np.ndarray, radius: float):
+    """The turns about ``tcp`` an insertion tries, best first: ``upright`` alone when the
+    object then fits an opening of ``radius``; else its long axis pointed down, the end that
+    fits the opening first (a hammer goes in handle first), the farther one on a tie (the
+    fingers stay higher above the rim), each end also turned about the vertical by
+    ``INSERT_YAWS`` (the same tip, another wrist: the first the arm reaches wins)."""
+    pts = tcp + (pts - tcp) @ upright.T
+    if _width_about_tip(pts) <= radius:
+        yield upright
+        return
+    _, _, vt = np.linalg.svd(pts - pts.mean(axis=0), full_matrices=False)
+    ends = []
+    for axis in (vt[0], -vt[0]):
+        down = _tip_down(axis)
+        turned = tcp + (pts - tcp) @ down.T
+        reach = float(np.max((pts - tcp) @ axis))
+        ends.append((_width_about_tip(turned) > radius, -reach, down))
+    for _, _, down in sorted(ends, key=lambda e: e[:2]):
+        for yaw in INSERT_YAWS:
+            yield rotation([0.0, 0.0, 1.0], yaw) @ down @ upright
+
+
+def _tip_down(axis: np.ndarray) -> np.ndarray:
+    """The rotation that points ``axis`` straight down."""
+    down = np.array([0.0, 0.0, -1.0])
+    cross = np.cross(axis, down)
+    if np.linalg.norm(cross) < 1e-9:
+        return np.eye(3) if axis @ down > 0 else rotation([1.0, 0.0, 0.0], math.pi)
+    return rotation(cross, math.acos(float(np.clip(axis @ down, -1.0, 1.0))))
 
 
 def _uprighting(axis) -> np.ndarray:

@@ -248,6 +248,19 @@ def test_insert_puts_the_bottle_tip_into_the_mug():
     assert prims.held == ("bottle", "holdingPart")
 
 
+def test_insert_turns_a_knife_held_lying_tip_down_into_the_cup():
+    world, _, prims, use, _ = held(("knife", "cup"), "knife", seed=0)
+    length = np.ptp(P.points_of(world.model, world.data, world.part_geoms("knife")), axis=0)
+    assert length[2] < 0.05 < length[:2].max()            # picked lying from the table
+    result = run(use, "insertInTo", "knife", None, ("cup", "containingPart"))
+    assert result.success, result.reason
+    pts = P.points_of(world.model, world.data, world.part_geoms("knife"))
+    cavity = L.container_cavity(world, "cup")
+    assert pts[:, 2].min() < world.object_pose("cup")[0][2] + cavity.rim - 0.01
+    assert np.ptp(pts, axis=0)[2] > 0.1                   # it stands in the cup, tip down
+    assert prims.held == ("knife", "holdingPart")
+
+
 # --- SPEC §4 multi-object rows, end to end ------------------------------------------------
 
 def step(action, obj, part, target=None):
