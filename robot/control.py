@@ -115,6 +115,14 @@ class Arm:
             mask[list(fg)] = True
             self.finger_masks.append(mask)
         self._scratch = mujoco.MjData(m)
+        # Geom pairs that are the arm folded onto itself: the bodies up to the upper arm
+        # against those past the elbow's link (as the IK's self-collision rows).
+        body = {g: m.body(m.geom_bodyid[g]).name for g in self.robot_geoms}
+        upper = [g for g, b in body.items() if b.endswith(K.SELF_UPPER)]
+        fore = [g for g, b in body.items() if not b.endswith(K.SELF_UPPER + K.SELF_ELBOW)]
+        self._folded = np.zeros((m.ngeom, m.ngeom), bool)
+        self._folded[np.ix_(upper, fore)] = True
+        self._folded[np.ix_(fore, upper)] = True
         self.ik = K.IK(world, W.ARM_JOINTS, JOINT_SPEED, np.random.default_rng(seed))
         self.limits = T.Limits(np.asarray(JOINT_SPEED), np.asarray(JOINT_ACCEL),
                                np.asarray(JOINT_JERK))
@@ -172,6 +180,35 @@ class Arm:
         mixed = hit & (robot[:, 0] ^ robot[:, 1])
         others = np.where(robot[mixed, 0], g[mixed, 1], g[mixed, 0])
         return {int(o) for o in others if int(o) not in ignore}
+
+    def nearest(self, q_from, q_to) -> np.ndarray:
+        """``q_to`` with each endless joint the short way round from ``q_from``."""
+        q_from = np.asarray(q_from, float)
+        delta = np.asarray(q_to, float) - q_from
+        return q_from + np.where(self.limited, delta, [wrap(a) for a in delta])
+
+    def folds_onto_itself(self, q) -> bool:
+        """Whether at joint angles ``q`` the forearm, wrist or hand touch the upper arm, the
+        shoulder or the base (the pairs the IK keeps apart, :data:`robot.ik.SELF_UPPER`)."""
+        d = self._scratch
+        d.qpos[:] = self.data.qpos
+        d.qpos[self.qadr] = q
+        mujoco.mj_fwdPosition(self.model, d)
+        g = pairs(d)
+        return bool(np.any(self._folded[g[:, 0], g[:, 1]])) if len(g) else False
+
+    def joint_path_clear(self, q_from, q_to, ignore=(), step: float = 0.05) -> bool:
+        """Whether the straight joint path :meth:`move_joints` takes from ``q_from`` to
+        ``q_to`` (the short way round the endless joints) keeps the arm off itself and off
+        every world geom but ``ignore``, sampled every ``step`` rad of the largest joint."""
+        q_from = np.asarray(q_from, float)
+        delta = self.nearest(q_from, q_to) - q_from
+        n = max(1, int(math.ceil(np.max(np.abs(delta)) / step)))
+        for k in range(1, n + 1):
+            q = q_from + delta * k / n
+            if self.folds_onto_itself(q) or self.collides(q, ignore):
+                return False
+        return True
 
     def collides(self, q, ignore=()) -> bool:
         return bool(self.collisions(q, ignore))

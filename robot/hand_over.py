@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from robot import parts as P
+from robot import world as W
 from robot.primitives import Primitives, Result
 
 HANDOVER_POS = np.array([0.20, -0.30, 0.98])   # m
@@ -69,7 +70,17 @@ def hand_over(p: Primitives) -> Result:
     in_hand0 = rot.T @ p.world.object_pose(obj)[1]
     lift = tcp + [0, 0, 0.05]
     p.arm.move_line(lift, rot, speed=0.08, what="lift")
-    motion = p.arm.move_joints(q, speed_scale=0.6)
+    # The straight joint path there can fold the arm onto itself or sweep the held object
+    # through the table (from a grasp taken from the side the wrist turns far): then by
+    # way of the home pose, if both legs are clear.
+    held = p.held_geoms()
+    home = p.arm.nearest(p.arm.q, W.HOME_QPOS)
+    if not p.arm.joint_path_clear(p.arm.q, q, ignore=held) and \
+            p.arm.joint_path_clear(p.arm.q, home, ignore=held) and \
+            p.arm.joint_path_clear(home, q, ignore=held):
+        motion = p.arm.sweep([home, p.arm.nearest(home, q)], scale=0.6)
+    else:
+        motion = p.arm.move_joints(q, speed_scale=0.6)
     p.arm.wait(0.5)
     on_part = p.arm.fingers_touching(geoms)
     reached = float(np.linalg.norm(p.arm.tcp_pose()[0] - HANDOVER_POS))
@@ -90,7 +101,8 @@ def hand_over(p: Primitives) -> Result:
         return Result("handOver", False, f"hand-over: {obj} no longer held by {part} "
                                          f"({on_part} finger(s))", details)
     if not motion.ok or reached > 0.03:
-        return Result("handOver", False, f"hand-over: pose missed by {reached * 100:.1f} cm",
+        return Result("handOver", False, f"hand-over: pose missed by {reached * 100:.1f} cm"
+                      + ("" if motion.ok else f" ({motion.reason})"),
                       details)
     if facing is not None and facing < 0.7:
         return Result("handOver", False, f"hand-over: the rest of {obj} does not face the "

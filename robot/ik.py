@@ -6,7 +6,8 @@ joint step ``Δq`` that best reduces the TCP's pose error under linear constrain
     min ½‖J Δq − e‖²_W + ½ λ‖Δq‖²
     s.t. joint limits (the MJCF's ranges), |Δq_j| ≤ v_j·dt (the datasheet's speeds),
          ḋ_ab ≥ −γ (d_ab − d_min)/dt for every arm/hand geom a and obstacle geom b
-         within the detection distance, fingers frozen,
+         within the detection distance, and for the upper arm against the forearm and
+         hand, fingers frozen,
 
 with ``e`` the TCP's SE(3) error (orientation weighted by ``ROT_WEIGHT`` metres per radian)
 and ``d_ab`` the distance between two geoms (``mj_geomDistance``). Iterating it from a start
@@ -41,6 +42,10 @@ DAMPING = 1e-3             # Levenberg–Marquardt damping of the QP
 MIN_DISTANCE = 0.002       # m kept between the arm/hand and every obstacle
 DETECTION = 0.03           # m: obstacle pairs closer than this enter the QP
 SOLVER = "daqp"
+# Self-collision: the arm's bodies up to the upper arm (names end so) against those past the
+# elbow's own link (the bodies next to the elbow joint touch by design)
+SELF_UPPER = ("b_base", "b_1", "b_2")
+SELF_ELBOW = ("b_3",)
 STALL_ITERS = 10           # iterations between checks that an attempt still converges
 STALL_RATIO = 0.7          # it must cut its weighted error to this share in that time
 
@@ -75,6 +80,12 @@ class IK:
         names = {m.geom(g).name: g for g in range(m.ngeom)}
         # World geom id → kinematic geom id, for the obstacles (objects and table).
         self.robot = [g for g in range(m.ngeom) if m.geom(g).name.startswith(W.ARM_PREFIX)]
+        # The arm against itself: the forearm, wrist and hand folded back onto the upper arm
+        # (an elbow near its stop pressed ring 4 into link 2, and the servo never settled).
+        body = [m.body(m.geom_bodyid[g]).name for g in self.robot]
+        upper = [g for g, b in zip(self.robot, body) if b.endswith(SELF_UPPER)]
+        fore = [g for g, b in zip(self.robot, body) if not b.endswith(SELF_UPPER + SELF_ELBOW)]
+        self.self_pairs = (upper, fore)
         self.obstacle_of = {}
         for g in range(live.ngeom):
             name = live.geom(g).name
@@ -102,7 +113,7 @@ class IK:
         if limit is None:
             obstacles = [k for g, k in self.obstacle_of.items() if g not in allowed]
             limit = mink.CollisionAvoidanceLimit(
-                self.model, [(self.robot, obstacles)],
+                self.model, [(self.robot, obstacles), self.self_pairs],
                 minimum_distance_from_collisions=MIN_DISTANCE,
                 collision_detection_distance=DETECTION)
             self._avoid[allowed] = limit
@@ -139,7 +150,11 @@ class IK:
             q = self._attempt(q0, pos, rot, self.limits)
             if q is not None and self._clear(allowed):
                 return q
-            return self._attempt(q0, pos, rot, avoid) if q is not None else None
+            if q is None:
+                return None
+            q = self._attempt(q0, pos, rot, avoid)
+            # The rows steer the iteration; the distance query has the last word.
+            return q if q is not None and self._clear(allowed) else None
         q = attempt(starts[0])
         if q is not None:
             return q

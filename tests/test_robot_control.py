@@ -165,3 +165,20 @@ def test_fingers_close_until_they_stop(arm):
     stopped = arm2.close_hand()
     assert np.all(stopped < 1.1)                             # blocked by the 6.6 cm can
     assert arm2.fingers_touching(world.part_geoms("can", "containingPart")) == 3
+
+
+def test_a_joint_path_that_folds_the_arm_onto_itself_is_not_clear(arm):
+    # A side grasp's wrist and the hand-over pose: the straight joint path between them
+    # swings the hand's knuckle into the upper arm; by way of the home pose both legs are
+    # clear (what robot.hand_over then takes).
+    arm.data.qpos[arm.finger_qadr] = 1.1          # closed about a bottle, as when holding it
+    side_grasp = np.array([2.526, 4.219, 0.734, 5.139, -1.831, 0.239])
+    hand_over = np.array([-1.297, 3.988, 0.755, 4.039, 1.913, 2.617])
+    home = np.array(W.HOME_QPOS)
+    assert not arm.folds_onto_itself(side_grasp) and not arm.folds_onto_itself(hand_over)
+    assert not arm.joint_path_clear(side_grasp, hand_over)
+    delta = arm.nearest(side_grasp, hand_over) - side_grasp
+    assert any(arm.folds_onto_itself(side_grasp + delta * k / 40) for k in range(41))
+    assert arm.joint_path_clear(side_grasp, home) and arm.joint_path_clear(home, hand_over)
+    # endless joints go the short way round
+    assert np.all(np.abs(arm.nearest(side_grasp, hand_over) - side_grasp)[~arm.limited] <= math.pi)
