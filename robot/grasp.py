@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 
 from robot import control as C
 from robot import parts as P
-from robot.planning import Plan, plan_poses
+from robot.planning import Plan, plan_poses, rotation
 from robot.primitives import APPROACH, HOLD_TIME, Primitives, Result
 from robot.world import FINGER_REACH_BELOW, HAND_OPENING, KNUCKLE_GAP, PALM_ABOVE_TCP
 
@@ -51,6 +52,8 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
         axis = np.array([-inward[1], inward[0], 0.0])
     else:
         centre = geo.centre.copy()
+        if geo.round:
+            axis = _between_wall_faces(p, geoms, geo.centre, axis)
     table_z = p.world.table_top_z
     # The open knuckles' inner faces are 0.023 m off the hand's axis: a part wider than
     # that must stay below them, so its top sets the height; a narrow one is taken at
@@ -67,10 +70,18 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
         candidates = _side_grasps(p, geo)
     else:
         centre, yaws = _grasp_placement(p, obj, part, geo, axis, centre, z)
+        if geo.round:
+            # Any yaw holds a round part: the two across its axis first, then turned by
+            # 45° steps (another object beside it may stand in the open fingers' way).
+            yaws = list(yaws) + [r for k in (1, -1, 2) for r in p.yaw_choices(
+                rotation([0.0, 0.0, 1.0], k * math.pi / 4) @ axis)]
         down = np.array([0.0, 0.0, -1.0])
         candidates = [(np.array([centre[0], centre[1], z]), rot, down) for rot in yaws]
     plan = Plan(reason=f"{name}: no way to hold {part}")
     obj_top = float(P.points_of(p.model, p.data, p.world.body_geoms(obj))[:, 2].max())
+    # At the grasp pose the open hand may touch the object and brush the table, nothing else.
+    may_touch = set(p.world.body_geoms(obj)) | {p.world.table_geom} | {
+        int(g) for g in range(p.model.ngeom) if p.model.geom_bodyid[g] == 0}
     for target, rot, approach in candidates:
         pre = target - APPROACH * approach
         # A free joint-space move may sweep through the object: arrive high over the
@@ -81,7 +92,11 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
         plan = plan_poses(p.arm, poses, name, held=p.held_geoms(), free=(0, 1),
                           lines=((0, 1), (1, 2), (2, 3)))
         if plan.ok:
-            break
+            blocking = p.arm.collisions(plan.joints[2], ignore=may_touch)
+            if not blocking:
+                break
+            plan = Plan(reason=f"{name}: the open hand would meet "
+                               f"{p.world.describe(blocking)} at the grasp pose")
     if not plan.ok:
         return Result("grasp", False, plan.reason)
 
@@ -135,6 +150,32 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
     return Result("grasp", True, f"{name}: {on_part} fingers on {part}, rose "
                                  f"{risen * 100:.1f} cm, slipped {slip * 1000:.1f} mm in "
                                  f"{HOLD_TIME:.0f} s", details)
+
+
+def _between_wall_faces(p, geoms, centre, axis) -> np.ndarray:
+    """``axis`` turned to the nearest direction halfway between the normals of two
+    neighbouring faces of a wall built as a ring of upright boxes (a bowl's 12 segments).
+
+    Closed with the hand's axis along a face normal, the fingers meet the ring where the
+    bowl turns out of them: on the shipped bowl, 4 of 32 placements slipped 6–10 mm in the
+    hold, every one with the axis within 3° of a normal; halfway between two normals none
+    of those did (1.5–1.7 mm). A part with fewer than 6 upright boxes keeps ``axis``.
+    """
+    normals = []
+    for g in geoms:
+        if p.model.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX and \
+                p.data.geom_xmat[g].reshape(3, 3)[2, 2] > 0.99:
+            out = p.data.geom_xpos[g][:2] - centre[:2]
+            if np.linalg.norm(out) > 0.01:          # a wall, not the floor disc
+                normals.append(math.atan2(out[1], out[0]))
+    if len(normals) < 6:
+        return axis
+    step = 2 * math.pi / len(normals)
+    face = normals[0]
+    now = math.atan2(axis[1], axis[0])
+    k = round((now - face - step / 2) / step)
+    angle = face + step / 2 + k * step
+    return np.array([math.cos(angle), math.sin(angle), 0.0])
 
 
 def _covered_from_above(p, obj, part, geo: P.PartGeometry, palm_z: float) -> bool:

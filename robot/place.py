@@ -88,13 +88,19 @@ def place_on(p: Primitives, dest: tuple[str, str] | None = None) -> Result:
 
 
 def free_spot(world: W.World, obj: str, dest) -> np.ndarray | None:
-    """A point on the destination's top surface clear of other objects.
+    """The best of :func:`free_spots`, or None."""
+    spots = free_spots(world, obj, dest)
+    return spots[0] if spots else None
+
+
+def free_spots(world: W.World, obj: str, dest) -> list[np.ndarray]:
+    """Points on the destination's top surface clear of other objects, best first.
 
     Candidates: a 12×16 grid over the reachable table region (the default place, or
     the table named as the destination), else a 7×7 grid over the middle 60 % of the
     part. Kept: those farther than FREE_RADIUS from every other object's points. Chosen:
-    the one nearest (0.40, −0.15) m — in front of the arm, on the user's side — or
-    nearest the part's centre.
+    nearest (0.40, −0.15) m first — in front of the arm, on the user's side — or nearest
+    the part's centre first.
     """
     skip = {obj, dest[0] if dest else None}
     other_pts = [P.points_of(world.model, world.data, world.body_geoms(o))
@@ -120,7 +126,5 @@ def free_spot(world: W.World, obj: str, dest) -> np.ndarray | None:
     if len(other_xy):
         clear = np.min(np.linalg.norm(cand[:, None, :] - other_xy[None], axis=2), axis=1)
         cand = cand[clear > FREE_RADIUS]
-    if not len(cand):
-        return None
-    best = cand[np.argmin(np.linalg.norm(cand - prefer, axis=1))]
-    return np.array([best[0], best[1], top])
+    order = np.argsort(np.linalg.norm(cand - prefer, axis=1), kind="stable")
+    return [np.array([cand[k][0], cand[k][1], top]) for k in order]

@@ -30,6 +30,9 @@ POUR_TILTS = tuple(math.radians(a) for a in (120, 110, 102))
 # An open container (a mug) empties just past horizontal; tilting it further only loads the
 # grip (it creeps), so its pour stops shallower.
 POUR_TILTS_OPEN = tuple(math.radians(a) for a in (108, 102))
+# A shallow one (a bowl, its cavity less deep than wide) empties sooner still, and a grip
+# on its low wall lets go past 105° (3 of 5 bowl pours of the end-to-end tables at 108°)
+POUR_TILTS_SHALLOW = tuple(math.radians(a) for a in (100, 97))
 POUR_FRACTION = 0.6
 POUR_HEIGHT = 0.09                # m from the mouth down to the target's rim
 POUR_HOLD = 4.0                   # s at most at full tilt, until the drops have run out
@@ -125,7 +128,12 @@ def pour_with(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     table_z = tu.world.table_top_z
     lifts = [max(0.0, height_of + 0.02 - POUR_HEIGHT),
              max(0.0, table_z + height_of + 0.03 - goal[2])]
-    tilts = POUR_TILTS if s_cav.solid else POUR_TILTS_OPEN
+    if s_cav.solid:
+        tilts = POUR_TILTS
+    elif s_cav.rim - s_cav.floor < 2 * s_cav.radius:
+        tilts = POUR_TILTS_SHALLOW
+    else:
+        tilts = POUR_TILTS_OPEN
     attempts = [(top, o, lift) for top in tilts for o in options
                 for lift in dict.fromkeys(lifts)]
     # The held object and the hand (robot geoms near the TCP) at full tilt must clear

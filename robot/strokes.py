@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from robot.contacts import touched_by, touching
-from robot.place import free_spot
+from robot.place import free_spots
 from robot.planning import plan_poses, rotation, tcp_for
 from robot.primitives import Result
 from robot.tool_use import ToolUse
@@ -33,6 +33,7 @@ BLOWS = 2
 POUND_RAISE = 0.10                # m above the surface a blow starts
 POUND_SPEED = 0.35                # m/s commanded
 BRUSH_STROKES = 2
+SPOT_TRIES = 6                    # free spots tried for the tool's way down
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
 
@@ -75,34 +76,53 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
     target and lower it until it touches. Returns (None, frame) or (Result, None);
     frame = (u, rot, spot, contact tcp height)."""
     u, point = tool_frame(tu, obj, part)
-    spot = free_spot(tu.world, obj, target)
-    if spot is None:
+    spots = free_spots(tu.world, obj, target)
+    if not spots:
         return Result(action, False, f"{label}: no free spot on {tu.target_name(target)}"), None
     turn = rotation(np.cross([0.0, 0.0, 1.0], u), tilt)
-    tip_now = point
-    above_pos, rot = tcp_for(tu.arm, tip_now, spot + [0, 0, raise_by], turn)
-    below_pos, _ = tcp_for(tu.arm, tip_now, spot - [0, 0, 0.02], turn)
-    plan = plan_poses(tu.arm, [("above the spot", above_pos + [0, 0, 0.04], rot),
-                               ("above the spot", above_pos, rot),
-                               ("the surface", below_pos, rot)], label,
-                      held=tu.prim.held_geoms(), free=())
-    if not plan.ok:
-        return Result(action, False, plan.reason), None
-    motion = tu.arm.move_to(above_pos + [0, 0, 0.04], rot, what="above the spot")
-    if motion.ok:
-        motion = tu.arm.move_line(above_pos, rot, speed=0.08, what="above the spot")
-    if not motion.ok:
-        return Result(action, False, f"{label}: {motion.reason}"), None
+    tcp0, rot0 = tu.arm.tcp_pose()
+    grip = point - tcp0          # the tool's point from the TCP, before the turn
+
+    def pose_for(goal):          # the TCP pose putting the turned tool's point at goal
+        return goal - turn @ grip, turn @ rot0
     tool = tu.world.part_geoms(obj, part)
     surface = tu.target_geoms(target)
     held = frozenset(tu.world.body_geoms(obj))
     others = frozenset(range(tu.model.ngeom)) - held - tu.arm.robot_geoms
-    motion = tu.arm.move_line(below_pos, rot, speed=0.04, what="down to the surface",
-                              guard=lambda: touching(tu.data, held, others)
-                              or tu.arm.hand_touches(others))
-    if not motion.stopped_by_guard:
-        tu.lift_away()
-        return Result(action, False, f"{label}: never reached {tu.target_name(target)}"), None
+    # The free spots, best first, until the tool comes down onto one: the line down is
+    # checked from the planned pose above it, and one that proves out of reach as the arm
+    # goes (it stands a hair off the plan) hands over to the next spot.
+    reason, lowered = "", False
+    for spot in spots[:SPOT_TRIES]:
+        above_pos, rot = pose_for(spot + [0, 0, raise_by])
+        below_pos, _ = pose_for(spot - [0, 0, 0.02])
+        plan = plan_poses(tu.arm, [("above the spot", above_pos + [0, 0, 0.04], rot),
+                                   ("above the spot", above_pos, rot),
+                                   ("the surface", below_pos, rot)], label,
+                          held=tu.prim.held_geoms(), free=(), lines=((0, 2),))
+        if not plan.ok:
+            reason = plan.reason
+            continue
+        motion = tu.arm.move_joints(plan.joints[0])
+        if motion.ok:
+            motion = tu.arm.move_line(above_pos, rot, speed=0.08, what="above the spot")
+        if not motion.ok:
+            return Result(action, False, f"{label}: {motion.reason}"), None
+        motion = tu.arm.move_line(below_pos, rot, speed=0.04, what="down to the surface",
+                                  guard=lambda: touching(tu.data, held, others)
+                                  or tu.arm.hand_touches(others))
+        if motion.stopped_by_guard:
+            break
+        reason = f"{label}: never reached {tu.target_name(target)}"
+        if motion.ok:        # down to the spot and nothing there
+            tu.lift_away()
+            return Result(action, False, reason), None
+        reason += f" ({motion.reason})"
+        lowered = True
+    else:
+        if lowered:
+            tu.lift_away()
+        return Result(action, False, reason), None
     if not touching(tu.data, tool, surface):
         touched = tu.world.describe(touched_by(tu.data, held) - held
                                     | (tu.arm.touched() - held))

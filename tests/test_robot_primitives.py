@@ -67,6 +67,67 @@ def test_grasp_other_objects_lifts_them_clear_of_the_table(obj, part):
     assert not contacts.touching(p.data, p.world.body_geoms(obj), [p.world.table_geom])
 
 
+def test_a_bowl_whose_wall_faces_the_arm_square_on_is_held_without_slipping():
+    # The bowl straight in front of the base, unturned: its radial axis (the hand's axis
+    # for a round part) runs along the normal of the wall segment facing the arm, where
+    # closing the hand turned the bowl out of the fingers.
+    p = prims(("bowl",), 0, placements={"bowl": (0.45, 0.0, 0.0)})
+    walls = [g for g in p.world.part_geoms("bowl", "containingPart")
+             if np.linalg.norm(p.data.geom_xpos[g][:2] - [0.45, 0.0]) > 0.01]
+    normals = sorted(math.degrees(math.atan2(*(p.data.geom_xpos[g][:2] - [0.45, 0.0])[::-1]))
+                     % 360 for g in walls)
+    assert min(normals) == pytest.approx(0.0, abs=1e-6)       # a face normal on the axis
+    result = G.grasp(p, "bowl", "containingPart")
+    assert result.success, result.reason
+    rel = in_hand(p, "bowl")
+    p.arm.wait(1.0)
+    assert np.linalg.norm(in_hand(p, "bowl") - rel) < G.SLIP_LIMIT
+    # the hand's axis lies halfway between two neighbouring faces' normals
+    x = p.arm.tcp_pose()[1][:, 0]
+    step = 360 / len(walls)
+    assert math.degrees(math.atan2(x[1], x[0])) % step == pytest.approx(step / 2, abs=2.0)
+
+
+def test_a_grasp_whose_open_hand_would_meet_another_object_takes_another_yaw(monkeypatch):
+    p = prims(("can", "cup"), 0, placements={"can": (0.45, 0.0, 0.0), "cup": (0.45, 0.2, 0.0)})
+    cup, can = set(p.world.body_geoms("cup")), set(p.world.body_geoms("can"))
+    seen = []
+    real = p.arm.collisions
+
+    def collisions(q, ignore=()):
+        if not can <= set(ignore):         # not the check of the open hand at a grasp pose
+            return real(q, ignore)
+        # The open hand at the first grasp pose tried stands in the cup (as if it were
+        # there); every later one is judged for real.
+        seen.append(np.array(q))
+        return set(cup) if len(seen) == 1 else real(q, ignore)
+    monkeypatch.setattr(p.arm, "collisions", collisions)
+    result = G.grasp(p, "can", "containingPart")
+    assert result.success, result.reason
+    assert len(seen) >= 2 and not np.allclose(seen[0], seen[-1])   # another pose was taken
+    assert p.arm.fingers_touching(p.world.part_geoms("can", "containingPart")) >= 2
+
+
+def test_ik_keeps_the_forearm_off_the_upper_arm_where_the_elbow_folds():
+    # Above a push start close to the base the elbow folds to its stop; a solution there
+    # pressed the forearm's ring into the upper arm and the servo never settled.
+    p = prims(("cup",), 5000)
+    m = p.model
+    body = {g: m.body(m.geom_bodyid[g]).name for g in p.arm.robot_geoms}
+    upper = {g for g, b in body.items() if b.endswith(("b_base", "b_1", "b_2"))}
+    fore = {g for g, b in body.items() if not b.endswith(("b_base", "b_1", "b_2", "b_3"))}
+    folded = []
+
+    def watch():
+        for c in p.data.contact[: p.data.ncon]:
+            if {c.geom1, c.geom2} & upper and {c.geom1, c.geom2} & fore:
+                folded.append((m.geom(c.geom1).name, m.geom(c.geom2).name))
+    p.arm.step_hooks.append(watch)
+    result = PU.push(p, "cup", "containingPart")
+    assert result.success, result.reason
+    assert not folded, sorted(set(folded))
+
+
 def test_a_part_covered_from_above_is_grasped_from_the_side():
     p = prims(("bottle",), 0)
     result = G.grasp(p, "bottle", "containingPart")
