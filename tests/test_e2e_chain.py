@@ -1,8 +1,8 @@
 """`intent e2e-eval` end to end on a small setting: one row of every kind through the whole
 chain, and the command with the real shipped perception on one row.
 
-Where the networks are not the thing under test, a perception stage that sees exactly the
-objects pointed at (with their default parts) stands in for them; the world, the
+Where the networks are not the thing under test, the perception stage that sees exactly the
+objects pointed at (``chain.true_perception``, ``--true-perception``) stands in for them; the world, the
 reasoning, the simulated user, the second pointing and the arm are the real ones.
 """
 import json
@@ -22,11 +22,6 @@ needs_weights = pytest.mark.skipif(not (DEFAULT_WEIGHTS / "model.json").is_file(
                                    reason="no shipped perception weights")
 
 
-def seeing_what_is_pointed_at(world, targets, seed, attempt):
-    return chain.Perception({"objects": [{"name": t, "confidence": 0.9} for t in targets]},
-                            [], [], {}, 0.0)
-
-
 @pytest.mark.slow
 def test_one_row_of_every_kind_runs_through_the_chain():
     from robot.world import available_objects
@@ -36,7 +31,7 @@ def test_one_row_of_every_kind_runs_through_the_chain():
         (("remote",), "grasp"), (("knife", "table"), "place"), (("chair",), "place"),
         (("bottle",), "insertIn"))]
     assert [r.kind for r in rows] == ["single", "pair", "second", "cannot"]
-    setting = Setting(trials=1, seed=5, perception=seeing_what_is_pointed_at)
+    setting = Setting(trials=1, seed=5, perception=chain.true_perception)
     report = evaluate(rows, setting, rb, catalogue, progress=False)
     by_key = {r["key"]: r for r in report["rows"]}
     for row in rows[:3]:
@@ -89,3 +84,19 @@ def test_bad_options_are_one_line_errors(tmp_path):
                              timeout=300)
         assert out.returncode == 2 and out.stderr.startswith("intent: error:"), out.stderr
         assert out.stderr.count("\n") == 1 and named in out.stderr
+
+
+@pytest.mark.slow
+def test_true_perception_runs_the_reasoning_and_the_arm_alone(tmp_path):
+    out = subprocess.run([sys.executable, "-m", "intent", "e2e-eval", "--trials", "1",
+                          "--seed", "3", "--only", "remote:press", "--true-perception",
+                          "--json", "--no-progress", "--out", str(tmp_path / "out")],
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["true_perception"] is True
+    (row,) = report["rows"]
+    assert row["key"] == "remote:press" and row["successes"] == 1, row
+    (record,) = [json.loads(line) for line in (tmp_path / "out" / "trials.jsonl").open()]
+    assert record["selected"] == ["remote"] and record["timing_s"]["perception_s"] < 0.01
+    assert "--true-perception" in (tmp_path / "out" / "e2e.md").read_text().splitlines()[0]

@@ -86,6 +86,14 @@ class Perception:
         return tuple(o["name"] for o in self.scene["objects"])
 
 
+def true_perception(world, targets: Sequence[str], seed: int = 0, attempt: int = 0
+                    ) -> Perception:
+    """A perception stage that sees exactly the objects pointed at, in order, each with
+    the parts the ontology gives it (no frames): what the chain does after perception."""
+    return Perception({"objects": [{"name": t, "confidence": 1.0} for t in targets]},
+                      [], [], {}, 0.0)
+
+
 def perceive(frames: Sequence, perceiver) -> Perception:
     """Feed ``frames`` to ``perceiver`` one by one, timing each, and read its scene."""
     log, selected_at, seconds = [], {}, 0.0
@@ -268,5 +276,6 @@ def execute(executor, steps: list[dict], on_step: Callable | None = None
 
 
 __all__ = ["CAMERA", "FRAMES_PER_TARGET", "LIQUID_DROPS", "build_world", "laser_frames",
+           "true_perception",
            "new_perceiver", "Perception", "perceive", "Proposals", "wants", "simulated_answers",
            "expected_candidate", "liquid_for", "fixed_object_moved", "second_object_needed", "complete", "execute"]

@@ -25,6 +25,10 @@ def add_arguments(parser) -> None:
                         help="run only the rows whose key (objects:task) contains TEXT")
     parser.add_argument("--weights", metavar="DIR", default=None,
                         help="perception weights folder (default: the shipped ones)")
+    parser.add_argument("--true-perception", action="store_true",
+                        help="perception sees exactly the objects pointed at, with their "
+                             "ontology parts: the reasoning and the arm alone, in the same "
+                             "worlds")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
@@ -57,8 +61,10 @@ def run(args) -> int:
         rows = [r for r in rows if args.only in r.key]
         if not rows:
             raise IntentError(f"--only {args.only}: no row's key (objects:task) contains it")
+    from intent.harness import chain
     setting = Setting(trials=args.trials, seed=args.seed, distractors=distractors,
-                      weights=args.weights)
+                      weights=args.weights,
+                      perception=chain.true_perception if args.true_perception else None)
     out = out_dir.prepare(args.out) if args.out else None
     log = None
     if out is not None:
@@ -76,6 +82,7 @@ def run(args) -> int:
         if log is not None:
             log.close()
     report["rows_file"] = args.rows
+    report["true_perception"] = bool(args.true_perception)
     if out is not None:
         write(report, Path(out))
     if args.json:

@@ -77,7 +77,8 @@ def totals(rows: list[dict], records: list[dict]) -> dict:
 def markdown(report: dict) -> str:
     """The Markdown table of a report (the rows, then the totals and the rows not run)."""
     t = report["totals"]
-    lines = [f"`intent e2e-eval --trials {report['trials']} --seed {report['seed']}`"
+    lines = [f"`intent e2e-eval --trials {report['trials']} --seed {report['seed']}"
+             f"{' --true-perception' if report.get('true_perception') else ''}`"
              f"{' --rows ' + report['rows_file'] if report.get('rows_file') else ''}: "
              f"{t['successes']} / {t['trials']} trials "
              f"({_pct(t['success_rate'])}), {t['rows_at_least_0.9']} of {t['rows_run']} rows "
