@@ -325,9 +325,16 @@ def _add_scenery(spec: mujoco.MjSpec, shadows: bool) -> None:
 
 def _add_cameras(spec: mujoco.MjSpec) -> None:
     """``user_view``: eyes of a seated wheelchair user beside the arm's base, looking at the
-    table; ``overhead``: straight down on the table; ``front``: across the table at the arm."""
+    table; ``overhead``: straight down on the table; ``front``: across the table at the arm.
+
+    The user looks a little to the left of the table's centre and down (at a point 10 cm below
+    the top, 14 cm towards +y): the chair beside the table's +y edge is then in view, its aim
+    point some 17 px inside the 240×192 frame, while the far right corner of the table region
+    stays 10 px inside it. Looking at the table's centre put the chair's aim point 2–5 px
+    from the border, where nobody could point at it.
+    """
     cams = {
-        "user_view": ((-0.30, -0.45, 1.22), (0.42, 0.0, TABLE_TOP_Z)),
+        "user_view": ((-0.30, -0.45, 1.22), (0.38, 0.14, TABLE_TOP_Z - 0.10)),
         "overhead": ((0.40, 0.0, 1.75), (0.40, 0.0, TABLE_TOP_Z)),
         "front": ((1.35, 0.0, 1.25), (0.35, 0.0, TABLE_TOP_Z)),
         "side": ((0.40, -1.30, 1.20), (0.40, -0.2, 0.6)),
