@@ -57,8 +57,15 @@ class _Running:
             self.parts[p] = (s + c, k + 1)
 
     def to_dict(self, name: str, digits: int = 3) -> dict:
-        return {"name": name, "confidence": round(self.conf / self.n, digits),
-                "parts": {p: round(s / k, digits) for p, (s, k) in self.parts.items()}}
+        """The scene entry. An object none of whose functional parts was in sight in any
+        frame (a chair seen from behind, its seat hidden by the table) has no ``parts``:
+        not seeing a part is no evidence that the object lacks it, and SPEC §8 reads a
+        missing ``parts`` as the ontology's default parts. Once a part is seen, the parts
+        not seen count as absent (a mug whose handle is turned away)."""
+        out = {"name": name, "confidence": round(self.conf / self.n, digits)}
+        if self.parts:
+            out["parts"] = {p: round(s / k, digits) for p, (s, k) in self.parts.items()}
+        return out
 
 
 class ClassVote:

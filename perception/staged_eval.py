@@ -124,7 +124,7 @@ class RowScore:
             if not ok:
                 self._fail(f"{name}→{got or 'none'}")
                 continue
-            reported = set(trial.scene["objects"][k]["parts"])
+            reported = set(trial.scene["objects"][k].get("parts", ()))   # none seen
             self.parts_checked += 1
             if reported == trial.expected_parts[k]:
                 self.parts_exact += 1

@@ -100,6 +100,23 @@ def test_perceiver_scene_lists_objects_in_attention_order():
     assert set(first["parts"]) == {"handleP", "tipR"}
 
 
+def test_an_object_none_of_whose_parts_is_in_sight_has_no_parts_in_the_scene():
+    # toolY's part pixels turned to "no part" (its back to the camera): selected, and its
+    # parts left to the ontology's defaults (SPEC §8: parts omitted), not reported as none.
+    predictor = FakePredictor()
+    obj, part = label_maps()
+    part[30:60, 70:120] = 0
+    predictor.prediction = Prediction(soft(obj, 3, 0.9), soft(part, 4, 0.7))
+    perceiver = Perceiver(predictor, dwell_frames=4, tolerance=1)
+    frames = frames_pointing([((100, 45), 8), (None, 3), ((25, 45), 8)],
+                             np.random.default_rng(0))
+    for frame in frames:
+        perceiver.observe(frame)
+    tool, cup = perceiver.scene()["objects"]
+    assert tool["name"] == "toolY" and "parts" not in tool
+    assert cup["name"] == "cupX" and set(cup["parts"]) == {"handleP", "bodyQ"}
+
+
 def test_perceiver_without_spot_or_on_background_selects_nothing():
     rng = np.random.default_rng(1)
     perceiver = Perceiver(FakePredictor(), dwell_frames=3)
