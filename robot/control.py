@@ -117,9 +117,7 @@ class Arm:
         self._scratch = mujoco.MjData(m)
         # Geom pairs that are the arm folded onto itself: the bodies up to the upper arm
         # against those past the elbow's link (as the IK's self-collision rows).
-        body = {g: m.body(m.geom_bodyid[g]).name for g in self.robot_geoms}
-        upper = [g for g, b in body.items() if b.endswith(K.SELF_UPPER)]
-        fore = [g for g, b in body.items() if not b.endswith(K.SELF_UPPER + K.SELF_ELBOW)]
+        upper, fore = K.self_collision_groups(m, self.robot_geoms)
         self._folded = np.zeros((m.ngeom, m.ngeom), bool)
         self._folded[np.ix_(upper, fore)] = True
         self._folded[np.ix_(fore, upper)] = True
@@ -165,17 +163,22 @@ class Arm:
         return self.ik.solve(pos, rot, self.q if q_start is None else q_start, restarts,
                              self.allowed)
 
-    def collisions(self, q, ignore=()) -> set[int]:
-        """Non-robot geoms the arm would touch at joint angles ``q`` (scratch state), other
-        than those in ``ignore`` (a held object, which moves with the hand)."""
+    def _contacts_at(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """(geom pairs, penetrating?) of the contacts at joint angles ``q`` (scratch state)."""
         d = self._scratch
         d.qpos[:] = self.data.qpos
         d.qpos[self.qadr] = q
         mujoco.mj_fwdPosition(self.model, d)
-        if not d.ncon:
+        return pairs(d), np.asarray(d.contact.dist)[: d.ncon] <= 0
+
+    def collisions(self, q, ignore=()) -> set[int]:
+        """Non-robot geoms the arm would touch at joint angles ``q`` (scratch state), other
+        than those in ``ignore`` (a held object, which moves with the hand)."""
+        return self._collisions_in(*self._contacts_at(q), ignore)
+
+    def _collisions_in(self, g, hit, ignore) -> set[int]:
+        if not len(g):
             return set()
-        g = pairs(d)
-        hit = np.asarray(d.contact.dist)[: d.ncon] <= 0
         robot = self.is_robot[g]
         mixed = hit & (robot[:, 0] ^ robot[:, 1])
         others = np.where(robot[mixed, 0], g[mixed, 1], g[mixed, 0])
@@ -189,12 +192,11 @@ class Arm:
 
     def folds_onto_itself(self, q) -> bool:
         """Whether at joint angles ``q`` the forearm, wrist or hand touch the upper arm, the
-        shoulder or the base (the pairs the IK keeps apart, :data:`robot.ik.SELF_UPPER`)."""
-        d = self._scratch
-        d.qpos[:] = self.data.qpos
-        d.qpos[self.qadr] = q
-        mujoco.mj_fwdPosition(self.model, d)
-        g = pairs(d)
+        shoulder or the base (the pairs the IK keeps apart,
+        :func:`robot.ik.self_collision_groups`)."""
+        return self._folded_in(self._contacts_at(q)[0])
+
+    def _folded_in(self, g) -> bool:
         return bool(np.any(self._folded[g[:, 0], g[:, 1]])) if len(g) else False
 
     def joint_path_clear(self, q_from, q_to, ignore=(), step: float = 0.05) -> bool:
@@ -205,8 +207,8 @@ class Arm:
         delta = self.nearest(q_from, q_to) - q_from
         n = max(1, int(math.ceil(np.max(np.abs(delta)) / step)))
         for k in range(1, n + 1):
-            q = q_from + delta * k / n
-            if self.folds_onto_itself(q) or self.collides(q, ignore):
+            g, hit = self._contacts_at(q_from + delta * k / n)
+            if self._folded_in(g) or self._collisions_in(g, hit, ignore):
                 return False
         return True
 
@@ -227,9 +229,8 @@ class Arm:
         SETTLE_TOL), for moves that do not need millimetres.
         """
         q_now = self.q
-        delta = np.asarray(q_target, float) - q_now
-        delta = np.where(self.limited, delta, [wrap(a) for a in delta])
-        return self.follow([q_now, q_now + delta], guard, tolerance, speed_scale)
+        return self.follow([q_now, self.nearest(q_now, q_target)], guard, tolerance,
+                           speed_scale)
 
     def follow(self, points, guard=None, tolerance: float | None = None,
                speed_scale: float = 1.0, tcp_speed: float | None = None,

@@ -79,9 +79,11 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
         candidates = [(np.array([centre[0], centre[1], z]), rot, down) for rot in yaws]
     plan = Plan(reason=f"{name}: no way to hold {part}")
     obj_top = float(P.points_of(p.model, p.data, p.world.body_geoms(obj))[:, 2].max())
-    # At the grasp pose the open hand may touch the object and brush the table, nothing else.
-    may_touch = set(p.world.body_geoms(obj)) | {p.world.table_geom} | {
-        int(g) for g in range(p.model.ngeom) if p.model.geom_bodyid[g] == 0}
+    # The table and the world's own geoms: the fingertips may brush them in the last cm.
+    supports = {p.world.table_geom} | ({int(g) for g in range(p.model.ngeom)
+                                        if p.model.geom_bodyid[g] == 0})
+    # At the grasp pose the open hand may touch the object and the supports, nothing else.
+    may_touch = set(p.world.body_geoms(obj)) | supports
     for target, rot, approach in candidates:
         pre = target - APPROACH * approach
         # A free joint-space move may sweep through the object: arrive high over the
@@ -113,8 +115,6 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
     if not motion.ok:
         p.retreat()
         return Result("grasp", False, f"{name}: {motion.reason}")
-    supports = {p.world.table_geom} | ({int(g) for g in range(p.model.ngeom)
-                                        if p.model.geom_bodyid[g] == 0})
     short = float(np.linalg.norm(p.arm.tcp_pose()[0] - target))
     if motion.stopped_by_guard and p.arm.touched() <= supports and short < 0.015:
         # Fingertips brushing the table in the last centimetre: close from here.

@@ -50,6 +50,15 @@ STALL_ITERS = 10           # iterations between checks that an attempt still con
 STALL_RATIO = 0.7          # it must cut its weighted error to this share in that time
 
 
+def self_collision_groups(model, robot_geoms) -> tuple[list[int], list[int]]:
+    """(upper, fore): the arm's geoms up to the upper arm (bodies named ``SELF_UPPER``) and
+    those past the elbow's own link, the two sides of the arm that must not meet."""
+    body = {g: model.body(model.geom_bodyid[g]).name for g in robot_geoms}
+    upper = [g for g, b in body.items() if b.endswith(SELF_UPPER)]
+    fore = [g for g, b in body.items() if not b.endswith(SELF_UPPER + SELF_ELBOW)]
+    return upper, fore
+
+
 class IK:
     """Collision-aware IK for one arm in one world (see the module's docstring)."""
 
@@ -82,10 +91,7 @@ class IK:
         self.robot = [g for g in range(m.ngeom) if m.geom(g).name.startswith(W.ARM_PREFIX)]
         # The arm against itself: the forearm, wrist and hand folded back onto the upper arm
         # (an elbow near its stop pressed ring 4 into link 2, and the servo never settled).
-        body = [m.body(m.geom_bodyid[g]).name for g in self.robot]
-        upper = [g for g, b in zip(self.robot, body) if b.endswith(SELF_UPPER)]
-        fore = [g for g, b in zip(self.robot, body) if not b.endswith(SELF_UPPER + SELF_ELBOW)]
-        self.self_pairs = (upper, fore)
+        self.self_pairs = self_collision_groups(m, self.robot)
         self.obstacle_of = {}
         for g in range(live.ngeom):
             name = live.geom(g).name

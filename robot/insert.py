@@ -68,9 +68,9 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     goal = np.array([rim[0], rim[1], rim[2] - depth])
     above = np.array([rim[0], rim[1], rim[2] + 0.04])
     plan = None
-    for turn in _turns(tu.points(held), tu.arm.tcp_pose()[0], upright, cavity.radius):
-        tcp_now = tu.arm.tcp_pose()[0]
-        pts = tcp_now + (tu.points(held) - tcp_now) @ turn.T
+    tcp_now, held_pts = tu.arm.tcp_pose()[0], tu.points(held)
+    for turn in _turns(held_pts, tcp_now, upright, cavity.radius):
+        pts = tcp_now + (held_pts - tcp_now) @ turn.T
         tip = tcp_now + turn.T @ (held_tip(pts) - tcp_now)     # that point of the object now
         # Horizontal extent of the held object about its tip: it must fit the cavity.
         width = _width_about_tip(pts)

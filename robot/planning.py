@@ -86,9 +86,10 @@ def rotation(axis, angle: float) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
 
 
-def tcp_for(arm, point_now, point_goal, turn) -> tuple[np.ndarray, np.ndarray]:
+def tcp_for(arm, point_now, point_goal, turn, tcp=None) -> tuple[np.ndarray, np.ndarray]:
     """TCP pose that puts a held point now at ``point_now`` at ``point_goal`` after the held
-    object turns by ``turn`` about the TCP (see the module's docstring)."""
-    p0, r0 = arm.tcp_pose()
+    object turns by ``turn`` about the TCP (see the module's docstring). ``tcp``: the TCP's
+    ``(position, rotation)`` when the point was at ``point_now`` (default: the TCP now)."""
+    p0, r0 = arm.tcp_pose() if tcp is None else tcp
     rel = np.asarray(point_now, float) - p0
     return np.asarray(point_goal, float) - turn @ rel, turn @ r0

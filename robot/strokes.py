@@ -32,8 +32,8 @@ IMPACT_SPEED = 0.15               # m/s: a tap, not a placement (a set-down clos
 BLOWS = 2
 POUND_RAISE = 0.10                # m above the surface a blow starts
 POUND_SPEED = 0.35                # m/s commanded
-BRUSH_STROKES = 2
 SPOT_TRIES = 6                    # free spots tried for the tool's way down
+BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
 
@@ -80,11 +80,7 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
     if not spots:
         return Result(action, False, f"{label}: no free spot on {tu.target_name(target)}"), None
     turn = rotation(np.cross([0.0, 0.0, 1.0], u), tilt)
-    tcp0, rot0 = tu.arm.tcp_pose()
-    grip = point - tcp0          # the tool's point from the TCP, before the turn
-
-    def pose_for(goal):          # the TCP pose putting the turned tool's point at goal
-        return goal - turn @ grip, turn @ rot0
+    tcp0 = tu.arm.tcp_pose()     # where the tool's point was read: each spot's poses from it
     tool = tu.world.part_geoms(obj, part)
     surface = tu.target_geoms(target)
     held = frozenset(tu.world.body_geoms(obj))
@@ -94,8 +90,8 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
     # goes (it stands a hair off the plan) hands over to the next spot.
     reason, lowered = "", False
     for spot in spots[:SPOT_TRIES]:
-        above_pos, rot = pose_for(spot + [0, 0, raise_by])
-        below_pos, _ = pose_for(spot - [0, 0, 0.02])
+        above_pos, rot = tcp_for(tu.arm, point, spot + [0, 0, raise_by], turn, tcp0)
+        below_pos, _ = tcp_for(tu.arm, point, spot - [0, 0, 0.02], turn, tcp0)
         plan = plan_poses(tu.arm, [("above the spot", above_pos + [0, 0, 0.04], rot),
                                    ("above the spot", above_pos, rot),
                                    ("the surface", below_pos, rot)], label,

@@ -330,8 +330,7 @@ def _add_cameras(spec: mujoco.MjSpec) -> None:
     The user looks a little to the left of the table's centre and down (at a point 10 cm below
     the top, 14 cm towards +y): the chair beside the table's +y edge is then in view, its aim
     point some 17 px inside the 240×192 frame, while the far right corner of the table region
-    stays 10 px inside it. Looking at the table's centre put the chair's aim point 2–5 px
-    from the border, where nobody could point at it.
+    stays 10 px inside it (an aim point a few px from the border cannot be pointed at).
     """
     cams = {
         "user_view": ((-0.30, -0.45, 1.22), (0.38, 0.14, TABLE_TOP_Z - 0.10)),

@@ -41,6 +41,7 @@ def run(args) -> int:
             and not os.environ.get("DISPLAY"):
         os.environ["MUJOCO_GL"] = "egl"
     from intent.errors import IntentError
+    from intent.harness import chain
     from intent.harness.e2e import Setting, default_rows, evaluate, read_rows_file
     from intent.harness.e2e.distractors import DISTRACTORS
     from intent.harness.e2e.report import markdown, write
@@ -61,7 +62,6 @@ def run(args) -> int:
         rows = [r for r in rows if args.only in r.key]
         if not rows:
             raise IntentError(f"--only {args.only}: no row's key (objects:task) contains it")
-    from intent.harness import chain
     setting = Setting(trials=args.trials, seed=args.seed, distractors=distractors,
                       weights=args.weights,
                       perception=chain.true_perception if args.true_perception else None)

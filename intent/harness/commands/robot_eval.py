@@ -60,16 +60,16 @@ def run(args) -> int:
         rows = answers.staged(answers.single_object_rows(staged)
                               + answers.sequences(assets.pair_rows(args.rows)))
         if args.task:
-            keys = {f"{'+'.join(row[0])}:{row[1]}": row for row in rows}
+            keys = {_key(row): row for row in rows}
             unknown = [k for k in args.task if k not in keys]
             if unknown:
                 raise RobotError(f"--task {unknown[0]}: no such row (have "
                                  f"{', '.join(sorted(keys))})")
             rows = [keys[k] for k in args.task]
     catalogue = world.available_objects()
-    fixed = {f"{'+'.join(objects)}:{task}": why for objects, task, steps, _ in rows
-             if steps and (why := chain.fixed_object_moved(answers.rulebase, catalogue, steps))}
-    rows = [row for row in rows if f"{'+'.join(row[0])}:{row[1]}" not in fixed]
+    fixed = {_key(row): why for row in rows
+             if row[2] and (why := chain.fixed_object_moved(answers.rulebase, catalogue, row[2]))}
+    rows = [row for row in rows if _key(row) not in fixed]
     primitives = () if args.no_primitives else tuple(args.primitive or PRIMITIVES)
     bar = tqdm(total=evaluate.trial_count(args.trials, primitives, rows), unit="trial",
                desc="robot-eval", file=sys.stderr, disable=args.json or None, leave=False)
@@ -88,6 +88,11 @@ def run(args) -> int:
         return 0
     _print(report, args)
     return 0
+
+
+def _key(row) -> str:
+    """A task row's key, ``objects:task`` (``bottle+mug:pourOut``), as ``--task`` names it."""
+    return f"{'+'.join(row[0])}:{row[1]}"
 
 
 def _print(report, args) -> None:
