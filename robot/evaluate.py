@@ -7,11 +7,12 @@ objects placed at random on the table), runs the action sequence through
 * **Primitives.** grasp, push and press are tried on the ``(object, part)`` pairs whose
   part affords the action — the caller passes those atoms (the harness takes them from the
   rule base's OA relations); placeOn and the tool-use actions on the set-ups of
-  :mod:`robot.eval_config`. Trials cycle through the pairs; per-pair counts are kept. A
-  trial that needs the object in the hand first (placeOn, tool use) and whose set-up grasp
-  fails is counted under ``setup_failures``, not as a trial of the primitive. A pair on an
-  object the world cannot move (the work table, placement ``fixed``) is not tried and is
-  listed under ``not_tried`` with the reason.
+  ``robot/assets/eval_trials.json`` (read by :mod:`robot.eval_config`). Trials cycle
+  through the pairs; per-pair counts are kept. A trial that needs the object in the hand
+  first (placeOn, tool use) and whose set-up grasp fails is counted under
+  ``setup_failures``, not as a trial of the primitive. A pair on an object the world
+  cannot move (the work table, placement ``fixed``) is not tried and is listed under
+  ``not_tried`` with the reason.
 * **Task rows** ``(objects, task, steps, liquid)`` run the sequence the caller gives in a
   world holding the liquid it gives (the harness takes both from the rule base: the fusion
   rules, so robot-eval executes what the reasoning proposes, and ``logic/staging.pl``). A
@@ -116,10 +117,12 @@ class Evaluation:
     # --- primitives ------------------------------------------------------------------------
     def primitive(self, name: str, trials: int, pairs=()) -> dict:
         """One primitive over ``trials`` trials; grasp, push and press on ``pairs``
-        (``(object, part)``, from the caller), the others on :mod:`robot.eval_config`."""
+        (``(object, part)``, from the caller), the others on the set-ups of
+        :func:`robot.eval_config.trials`."""
         tally = _Tally()
-        table = CFG.TOOL_USE[name] if name in CFG.TOOL_USE else \
-            CFG.PLACE_ON if name == "placeOn" else tuple(pairs)
+        setups = CFG.trials()
+        table = setups.tool_use[name] if name in setups.tool_use else \
+            setups.place_on if name == "placeOn" else tuple(pairs)
         if not table:
             out = tally.as_dict()
             out["not_run"] = f"no (object, part) affords {name}"
@@ -127,11 +130,11 @@ class Evaluation:
         for i in range(trials):
             seed = self.seed + i
             entry = table[i % len(table)]
-            if name in CFG.TOOL_USE:
+            if name in setups.tool_use:
                 # Tool use: grasp the tool by the set-ups' grasp part, then act.
                 tool, part, target, liquid = entry
                 objects = (tool,) + ((target[0],) if target else ())
-                steps = [("grasp", tool, CFG.TOOL_GRASP_PART, None), (name, tool, part, target)]
+                steps = [("grasp", tool, setups.tool_grasp_part, None), (name, tool, part, target)]
                 (grasp, act), motion = self._execute(objects, steps, seed, liquid=liquid)
                 key = (f"{tool}/{part}" if part else tool) + \
                     f"->{target[0] if target else E.DEFAULT_PLACE}"

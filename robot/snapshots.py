@@ -2,8 +2,8 @@
 
 Each picture runs one short sequence through :class:`robot.executor.Executor` on a seeded
 world and renders the end state (MuJoCo's EGL/OSMesa offscreen renderer; set
-``MUJOCO_GL=egl``). The scenes are an experiment configuration like
-:mod:`robot.eval_config`, so they may name objects.
+``MUJOCO_GL=egl``). The scenes are an experiment configuration for the pictures, so they
+may name objects.
 """
 from __future__ import annotations
 
