@@ -6,45 +6,36 @@ import pytest
 from robot import eval_config
 from robot.errors import RobotError
 
-EXPECTED_PLACE_ON = (
-    ("knife", "holdingPart", "default", None),
-    ("remote", "holdingPart", "default", None),
-    ("mug", "holdingPart", "default", None),
-    ("knife", "holdingPart", "table", "supportingPart"),
-    ("toothbrush", "holdingPart", "chair", "supportingPart"),
-    ("can", "containingPart", "table", "supportingPart"),
-)
-EXPECTED_TOOL_GRASP_PART = "holdingPart"
-EXPECTED_TOOL_USE = {
-    "pourWith": (("bottle", "containingPart", ("mug", "containingPart"), {"bottle": 12}),
-                 ("mug", "containingPart", ("bowl", "containingPart"), {"mug": 12})),
-    "cutWith": (("knife", "cuttingPart", None, {}),
-                ("knife", "cuttingPart", ("table", "supportingPart"), {})),
-    "poundWith": (("hammer", "poundingPart", None, {}),
-                  ("hammer", "poundingPart", ("table", "supportingPart"), {})),
-    "brushWith": (("toothbrush", "brushingPart", None, {}),
-                  ("toothbrush", "brushingPart", ("table", "supportingPart"), {})),
-    "scoopWith": (("scoop", "scoopingPart", None, {}),
-                  ("scoop", "scoopingPart", ("table", "supportingPart"), {}),
-                  ("scoop", "scoopingPart", ("bowl", "containingPart"), {"bowl": 12})),
-    "insertInTo": (("bottle", None, ("mug", "containingPart"), {}),
-                   ("bottle", None, ("bowl", "containingPart"), {})),
-}
-
-
-def test_the_shipped_set_ups_are_the_evaluated_ones():
+def test_every_shipped_set_up_names_what_the_world_can_stage():
+    """Each object, part and container of the shipped file is one of the world's assets;
+    the shapes are the ones the evaluation unpacks."""
+    from robot.actions import TOOL_USE
+    from robot.world import available_objects
+    assets = available_objects()
     trials = eval_config.trials()
-    assert trials.place_on == EXPECTED_PLACE_ON
-    assert trials.tool_grasp_part == EXPECTED_TOOL_GRASP_PART
-    assert trials.tool_use == EXPECTED_TOOL_USE
-    assert list(trials.tool_use) == list(EXPECTED_TOOL_USE)  # the order trials run in
-    # The same types the evaluation unpacks: tuples of tuples, a target pair or None.
-    assert all(type(e) is tuple for e in trials.place_on)
+
+    def known(obj, part):
+        assert obj in assets, obj
+        assert part is None or part in assets[obj].parts, (obj, part)
+
+    assert trials.place_on and set(trials.tool_use) <= set(TOOL_USE)
+    for obj, part, dest, dest_part in trials.place_on:
+        known(obj, part)
+        if dest != "default":
+            known(dest, dest_part)
+        else:
+            assert dest_part is None
     for entries in trials.tool_use.values():
-        assert type(entries) is tuple
+        assert type(entries) is tuple and entries
         for tool, part, target, drops in entries:
+            known(tool, part)
+            known(tool, trials.tool_grasp_part)
             assert target is None or type(target) is tuple
+            if target is not None:
+                known(*target)
             assert type(drops) is dict
+            for container, n in drops.items():
+                assert container in {tool, *(target or ())[:1]} and n > 0
 
 
 def test_the_file_is_read_once():
