@@ -212,6 +212,18 @@ class Arm:
                 return False
         return True
 
+    def move_joints_clear(self, q_target, ignore=(), speed_scale: float = 1.0) -> Motion:
+        """:meth:`move_joints` to ``q_target``, by way of the home pose when the straight
+        joint path would touch the world (other than ``ignore``) or fold the arm and both
+        legs by home are clear; straight otherwise."""
+        q_now = self.q
+        home = self.nearest(q_now, W.HOME_QPOS)
+        if not self.joint_path_clear(q_now, q_target, ignore=ignore) and \
+                self.joint_path_clear(q_now, home, ignore=ignore) and \
+                self.joint_path_clear(home, q_target, ignore=ignore):
+            return self.sweep([home, self.nearest(home, q_target)], scale=speed_scale)
+        return self.move_joints(q_target, speed_scale=speed_scale)
+
     def collides(self, q, ignore=()) -> bool:
         return bool(self.collisions(q, ignore))
 

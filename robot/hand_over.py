@@ -17,7 +17,6 @@ import math
 import numpy as np
 
 from robot import parts as P
-from robot import world as W
 from robot.primitives import Primitives, Result
 
 HANDOVER_POS = np.array([0.20, -0.30, 0.98])   # m
@@ -73,14 +72,7 @@ def hand_over(p: Primitives) -> Result:
     # The straight joint path there can fold the arm onto itself or sweep the held object
     # through the table (from a grasp taken from the side the wrist turns far): then by
     # way of the home pose, if both legs are clear.
-    held = p.held_geoms()
-    home = p.arm.nearest(p.arm.q, W.HOME_QPOS)
-    if not p.arm.joint_path_clear(p.arm.q, q, ignore=held) and \
-            p.arm.joint_path_clear(p.arm.q, home, ignore=held) and \
-            p.arm.joint_path_clear(home, q, ignore=held):
-        motion = p.arm.sweep([home, p.arm.nearest(home, q)], scale=0.6)
-    else:
-        motion = p.arm.move_joints(q, speed_scale=0.6)
+    motion = p.arm.move_joints_clear(q, ignore=p.held_geoms(), speed_scale=0.6)
     p.arm.wait(0.5)
     on_part = p.arm.fingers_touching(geoms)
     reached = float(np.linalg.norm(p.arm.tcp_pose()[0] - HANDOVER_POS))

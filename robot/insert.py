@@ -26,6 +26,8 @@ INSERT_DEPTH = 0.01               # m below the rim
 INSERT_RETRIES = 3                # times it backs off a rim and tries again
 INSERT_SHIFT = 0.003              # m it moves away from where the rim touched
 INSERT_BACK = 0.01                # m it rises before trying again
+INSERT_ABOVE = 0.04               # m above the rim the tip stops before going down
+INSERT_REAIM = 0.002              # m of the tip's error above the opening left uncorrected
 # m: the held object's tip is its points this close to its lowest one (a flat bottom tilted
 # a few degrees in the grip is still all "tip"; its middle, not its low edge, is aimed)
 TIP_BAND = 0.006
@@ -62,11 +64,8 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     # that its own axis stands vertical, its tip is its bottom's middle and its sides
     # clear the rim evenly (a 6 cm bottle has 4 mm to spare in a 6.8 cm mouth).
     upright = _uprighting(tu.world.object_pose(obj)[1][:, 2])
-    rim = t_pos + t_rot @ [0, 0, cavity.rim]
-    centre = t_pos + t_rot @ [0, 0, cavity.floor]
     depth = min(0.03, cavity.rim - cavity.floor - 0.005)
-    goal = np.array([rim[0], rim[1], rim[2] - depth])
-    above = np.array([rim[0], rim[1], rim[2] + 0.04])
+    rim, centre, goal, above = _aims(cavity, t_pos, t_rot, depth)
     plan = None
     tcp_now, held_pts = tu.arm.tcp_pose()[0], tu.points(held)
     for turn in _turns(held_pts, tcp_now, upright, cavity.radius):
@@ -84,10 +83,25 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
             break
     if not plan.ok:
         return Result("insertInTo", False, plan.reason)
-    # To the planned joints (the line down was checked from them), then straight down.
-    motion = tu.arm.move_joints(plan.joints[0])
+    # To the planned joints (the line down was checked from them), by way of home if the
+    # straight joint path would sweep the hand through the target or anything else (the
+    # target may be touched only on the way down), then straight down.
+    motion = tu.arm.move_joints_clear(plan.joints[0], ignore=held)
     if motion.ok:
         motion = tu.arm.move_line(above_tcp, rot, speed=0.06, what="above the opening")
+    if motion.ok:
+        # Aimed again from where the target and the tip are now: a tool's far end may
+        # nudge the target on the way (the hand's path is checked, what it holds is not).
+        # If the arm cannot draw that line, the planned aim stands.
+        frame_now = L.cavity_frame(tu.world, target)
+        aims = _aims(cavity, *frame_now[1:], depth)
+        pos_now, tip_now = tu.arm.tcp_pose()[0], held_tip(tu.points(held))
+        above_now = pos_now + (aims[3] - tip_now)
+        if np.linalg.norm(above_now - pos_now) > INSERT_REAIM and \
+                tu.arm.move_line(above_now, rot, speed=0.06, what="above the opening").ok:
+            t_pos, t_rot = frame_now[1:]
+            rim, centre, goal, above = aims
+            above_tcp, goal_tcp = above_now, pos_now + (goal - tip_now)
     if not motion.ok:
         return Result("insertInTo", False, f"{label}: {motion.reason}")
     target_geoms = frozenset(tu.world.part_geoms(*target))
@@ -121,10 +135,10 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         # Re-aimed at the opening where it is now (a touched mug slides), the tip shifted
         # away from where it touched by what the earlier tries have learnt.
         _, t_pos, t_rot = L.cavity_frame(tu.world, target)
-        rim = t_pos + t_rot @ [0, 0, cavity.rim]
+        goal = _aims(cavity, t_pos, t_rot, depth)[2]
         tip_now = held_tip(tu.points(held))
         pos_now, _ = tu.arm.tcp_pose()
-        goal_tcp = pos_now + (np.array([rim[0], rim[1], rim[2] - depth]) + shifted - tip_now)
+        goal_tcp = pos_now + (goal + shifted - tip_now)
         back_to = goal_tcp.copy()
         back_to[2] = pos_now[2] + INSERT_BACK
         back = tu.arm.move_line(back_to, rot, speed=0.03, what="back off the rim")
@@ -134,6 +148,7 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
                                   guard=touched)
     tu.arm.wait(0.3)
     tip_now = held_tip(tu.points(held))
+    _, t_pos, t_rot = L.cavity_frame(tu.world, target)
     local = t_rot.T @ (tip_now - t_pos)
     below_rim = cavity.rim - float(local[2])
     inside = bool(L.inside_cavity(tu.world, target, [tip_now])[0])
@@ -151,6 +166,15 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         return Result("insertInTo", False, f"{label}: {obj} slipped out of the hand; {text}",
                       details)
     return Result("insertInTo", ok, f"{label}: {text}", details)
+
+
+def _aims(cavity: L.Cavity, pos, rot, depth: float):
+    """(rim centre, floor centre, the tip's goal ``depth`` below the rim, the point
+    ``INSERT_ABOVE`` above it) of a container's cavity with its body at ``pos``, ``rot``."""
+    rim = pos + rot @ [0, 0, cavity.rim]
+    centre = pos + rot @ [0, 0, cavity.floor]
+    return (rim, centre, np.array([rim[0], rim[1], rim[2] - depth]),
+            np.array([rim[0], rim[1], rim[2] + INSERT_ABOVE]))
 
 
 def _width_about_tip(pts: np.ndarray) -> float:

@@ -261,6 +261,29 @@ def test_insert_turns_a_knife_held_lying_tip_down_into_the_cup():
     assert prims.held == ("knife", "holdingPart")
 
 
+def test_insert_aims_again_at_a_target_nudged_on_the_way(monkeypatch):
+    """The held tool's far end may push the target on the way above it (only the hand's
+    own path is checked): the tip is aimed at the opening where it is then."""
+    world, _, prims, use, _ = held(("knife", "cup"), "knife", seed=0)
+    transit = use.arm.move_joints_clear
+    body = world.object_body("cup")
+    qadr = world.model.jnt_qposadr[world.model.body_jntadr[body]]
+    start = world.object_pose("cup")[0].copy()
+
+    def nudged(*args, **kwargs):
+        motion = transit(*args, **kwargs)
+        world.data.qpos[qadr:qadr + 2] += (-0.04, 0.045)      # 6 cm across the table
+        world.data.qvel[:] = 0.0
+        mujoco.mj_forward(world.model, world.data)
+        return motion
+    monkeypatch.setattr(use.arm, "move_joints_clear", nudged)
+    result = run(use, "insertInTo", "knife", None, ("cup", "containingPart"))
+    assert np.linalg.norm(world.object_pose("cup")[0][:2] - start[:2]) > 0.05
+    assert result.success, result.reason
+    tip = P.points_of(world.model, world.data, world.part_geoms("knife"))
+    assert L.inside_cavity(world, ("cup", "containingPart"), [tip[tip[:, 2].argmin()]])[0]
+
+
 # --- SPEC §4 multi-object rows, end to end ------------------------------------------------
 
 def step(action, obj, part, target=None):
