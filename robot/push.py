@@ -26,6 +26,8 @@ PUSH_SIDEWAYS = 0.03       # m
 PUSH_TILT = math.radians(10)
 PUSH_LANE = 0.06           # m: half-width of the strip the closed fist sweeps
 PUSH_GAP = 0.07            # m from the fist's axis back from the part's near face at the start
+PUSH_SHORT = 0.005         # m: an object this close to the commanded distance is pushed enough
+PUSH_MORE = 0.04           # m the fist goes on at most beyond the commanded distance
 
 
 def push(p: Primitives, obj: str, part: str, distance: float = PUSH_DISTANCE) -> Result:
@@ -128,6 +130,18 @@ def push(p: Primitives, obj: str, part: str, distance: float = PUSH_DISTANCE) ->
     com0, rot0 = p.data.subtree_com[body].copy(), p.world.object_pose(obj)[1]
     here = p.arm.tcp_pose()[0]
     p.arm.move_line(here + distance * d, rot, speed=0.05, what="push end")
+    # Pushed by how far the object went: the fist slides on a light first contact and a
+    # pushed object lags it, so it goes on by what is missing, PUSH_MORE at most.
+    extra = 0.0
+    while extra < PUSH_MORE:
+        short = distance - float((p.data.subtree_com[body] - com0) @ d)
+        if short < PUSH_SHORT:
+            break
+        step = min(short, PUSH_MORE - extra)
+        extra += step
+        here = p.arm.tcp_pose()[0]
+        if not p.arm.move_line(here + step * d, rot, speed=0.05, what="push end").ok:
+            break
     back = p.arm.tcp_pose()[0] - 0.02 * d
     p.arm.move_line(back, rot, speed=0.05, what="back off")
     p.retreat(0.08)

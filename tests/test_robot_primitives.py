@@ -179,6 +179,27 @@ def test_push_moves_the_object_along_without_tipping_it(obj, part, seed):
     assert not contacts.touching(p.data, p.world.body_geoms(obj), p.arm.robot_geoms)
 
 
+def test_push_goes_on_until_the_object_has_moved_the_distance(monkeypatch):
+    """A push is judged on the object: if it lags the fist (here the fist's first push
+    line is cut to 60 %), the fist goes on by what is missing."""
+    p = prims(("remote",), 0)
+    body = p.world.object_body("remote")
+    com0 = p.data.subtree_com[body].copy()
+    line, cut = p.arm.move_line, []
+
+    def short_first_push(pos, rot=None, *args, what="target", **kwargs):
+        if what == "push end" and not cut:
+            here = p.arm.tcp_pose()[0]
+            pos = here + 0.6 * (np.asarray(pos) - here)
+            cut.append(pos)
+        return line(pos, rot, *args, what=what, **kwargs)
+    monkeypatch.setattr(p.arm, "move_line", short_first_push)
+    result = PU.push(p, "remote", "holdingPart")
+    assert cut and result.success, result.reason
+    moved = float(np.linalg.norm((p.data.subtree_com[body] - com0)[:2]))
+    assert PU.PUSH_FRACTION * PU.PUSH_DISTANCE <= moved < PU.PUSH_DISTANCE + PU.PUSH_MORE
+
+
 @pytest.mark.parametrize("obj,seed", [("remote", 0), ("switch", 1)])
 def test_press_travels_the_button_and_it_springs_back(obj, seed):
     p = prims((obj,), seed)
