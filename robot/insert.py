@@ -6,6 +6,10 @@ were picked from the table) is turned about the TCP until its long axis points s
 the end farther from the grip first, as a person puts a spoon into a cup: lying, its length
 spans the opening and the fingers meet the rim before its tip is in.
 
+The arm goes to the pose above the opening by way of home when the straight joint path
+would sweep the hand through the target, and aims once more from the tip and the target as
+they are then (a held tool's far end may have nudged the target on the way).
+
 The check (SPEC §10): the tip ends inside the target's cavity, ≥ ``INSERT_DEPTH`` below its
 rim. A rim met on the way down is backed off and the tip shifted away from where it
 touched, up to ``INSERT_RETRIES`` times (a peg finding its hole).

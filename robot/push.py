@@ -2,7 +2,8 @@
 
 The way: the closed fist, its flat side leading, along a lane chosen so that it meets the
 named part before any other geom of the object (see :func:`push`); it approaches until it
-touches the object, then pushes the commanded distance further.
+touches the object, then pushes the commanded distance further, and on by what the object
+lags behind (``PUSH_MORE`` at most).
 
 The check (SPEC §10): the hand's first contact with the object is on the named part; the
 object's centre of mass moves ≥ 80 % of the commanded distance along the push, < 3 cm
@@ -38,7 +39,8 @@ def push(p: Primitives, obj: str, part: str, distance: float = PUSH_DISTANCE) ->
     as the part allows — meets the named part before any other geom of the object;
     of those, lanes through the centre of mass first, then nearest the radial direction
     away from the arm's base; the first whose poses are reachable and collision-free. The
-    fist approaches until it touches the object, then pushes ``distance`` further; success
+    fist approaches until it touches the object, then pushes ``distance`` further and on
+    until the centre of mass has gone ``distance`` (``PUSH_MORE`` more at most); success
     is judged on the centre of mass.
     """
     name = f"push {part}({obj})"
