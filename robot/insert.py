@@ -69,7 +69,7 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     # clear the rim evenly (a 6 cm bottle has 4 mm to spare in a 6.8 cm mouth).
     upright = _uprighting(tu.world.object_pose(obj)[1][:, 2])
     depth = min(0.03, cavity.rim - cavity.floor - 0.005)
-    rim, centre, goal, above = _aims(cavity, t_pos, t_rot, depth)
+    centre, goal, above = _aims(cavity, t_pos, t_rot, depth)
     plan = None
     tcp_now, held_pts = tu.arm.tcp_pose()[0], tu.points(held)
     for turn in _turns(held_pts, tcp_now, upright, cavity.radius):
@@ -97,15 +97,12 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         # Aimed again from where the target and the tip are now: a tool's far end may
         # nudge the target on the way (the hand's path is checked, what it holds is not).
         # If the arm cannot draw that line, the planned aim stands.
-        frame_now = L.cavity_frame(tu.world, target)
-        aims = _aims(cavity, *frame_now[1:], depth)
-        pos_now, tip_now = tu.arm.tcp_pose()[0], held_tip(tu.points(held))
-        above_now = pos_now + (aims[3] - tip_now)
-        if np.linalg.norm(above_now - pos_now) > INSERT_REAIM and \
+        aims = _aims(cavity, *L.cavity_frame(tu.world, target)[1:], depth)
+        above_now, goal_now = _tcp_putting_tip(tu, held, aims[2], aims[1])
+        if np.linalg.norm(above_now - tu.arm.tcp_pose()[0]) > INSERT_REAIM and \
                 tu.arm.move_line(above_now, rot, speed=0.06, what="above the opening").ok:
-            t_pos, t_rot = frame_now[1:]
-            rim, centre, goal, above = aims
-            above_tcp, goal_tcp = above_now, pos_now + (goal - tip_now)
+            centre, goal, above = aims
+            above_tcp, goal_tcp = above_now, goal_now
     if not motion.ok:
         return Result("insertInTo", False, f"{label}: {motion.reason}")
     target_geoms = frozenset(tu.world.part_geoms(*target))
@@ -138,13 +135,10 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         shifted += INSERT_SHIFT * away / np.linalg.norm(away)
         # Re-aimed at the opening where it is now (a touched mug slides), the tip shifted
         # away from where it touched by what the earlier tries have learnt.
-        _, t_pos, t_rot = L.cavity_frame(tu.world, target)
-        goal = _aims(cavity, t_pos, t_rot, depth)[2]
-        tip_now = held_tip(tu.points(held))
-        pos_now, _ = tu.arm.tcp_pose()
-        goal_tcp = pos_now + (goal + shifted - tip_now)
+        goal = _aims(cavity, *L.cavity_frame(tu.world, target)[1:], depth)[1]
+        goal_tcp, = _tcp_putting_tip(tu, held, goal + shifted)
         back_to = goal_tcp.copy()
-        back_to[2] = pos_now[2] + INSERT_BACK
+        back_to[2] = tu.arm.tcp_pose()[0][2] + INSERT_BACK
         back = tu.arm.move_line(back_to, rot, speed=0.03, what="back off the rim")
         if not back.ok:
             break
@@ -173,12 +167,20 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
 
 
 def _aims(cavity: L.Cavity, pos, rot, depth: float):
-    """(rim centre, floor centre, the tip's goal ``depth`` below the rim, the point
-    ``INSERT_ABOVE`` above it) of a container's cavity with its body at ``pos``, ``rot``."""
+    """(floor centre, the tip's goal ``depth`` below the rim's centre, the point
+    ``INSERT_ABOVE`` above that centre) of a container's cavity with its body at ``pos``,
+    ``rot``."""
     rim = pos + rot @ [0, 0, cavity.rim]
     centre = pos + rot @ [0, 0, cavity.floor]
-    return (rim, centre, np.array([rim[0], rim[1], rim[2] - depth]),
+    return (centre, np.array([rim[0], rim[1], rim[2] - depth]),
             np.array([rim[0], rim[1], rim[2] + INSERT_ABOVE]))
+
+
+def _tcp_putting_tip(tu: ToolUse, held, *points) -> tuple[np.ndarray, ...]:
+    """The TCP positions (its rotation kept) that put the held object's tip, measured now,
+    at each of ``points``."""
+    offset = tu.arm.tcp_pose()[0] - held_tip(tu.points(held))
+    return tuple(np.asarray(point) + offset for point in points)
 
 
 def _width_about_tip(pts: np.ndarray) -> float:
