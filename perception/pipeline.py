@@ -136,14 +136,21 @@ class Perceiver:
     its ``probabilities(rgb, object_prob, mask, x, y)``; ``look_weight`` is its weight in the vote.
     ``window``: the (h, w) the network sees about the spot (``predictor.predict_window``), or
     None for the whole frame (``predictor.predict``).
+    ``refused``: object names the user has said this pointing is not (the robot showed
+    "remote", the user answered no and points again). Their classes are ruled out of the
+    network's object probabilities (:meth:`~perception.predictor.Prediction.without_objects`)
+    and of the second look's before the instance under the spot is found and voted, so a
+    reading that named a refused object names its next most likely one.
     """
 
     def __init__(self, predictor, detector: SpotDetector | None = None,
                  dwell_frames: int = DWELL_FRAMES, tolerance: int = DWELL_TOLERANCE,
                  allowed_parts=None, rules: InstanceRules = InstanceRules(),
                  class_vote: bool = True, second_look=True, look_weight: float = 1.0,
-                 window: tuple[int, int] | None = WINDOW):
+                 window: tuple[int, int] | None = WINDOW, refused=()):
         self.predictor = predictor
+        self.refused = tuple(refused)
+        self._ruled_out = [predictor.labels.object_index(name) for name in self.refused]
         if detector is None:   # the spot verifier shipped with the weights, if any
             detector = SpotDetector(verifier=getattr(predictor, "spot_verifier", None))
         self.detector = detector
@@ -172,6 +179,7 @@ class Perceiver:
             s = reading.spot
             prediction = (self.predictor.predict(rgb) if self.window is None
                           else self.predictor.predict_window(rgb, s.x, s.y, self.window))
+            prediction = prediction.without_objects(self._ruled_out)
             region = instance_region(prediction, s.x, s.y, self.rules)
             if region is not None:
                 c, mask = region
@@ -201,7 +209,12 @@ class Perceiver:
             frame_mask = np.zeros(whole.object_prob.shape[:2], bool)
             frame_mask[y0:y0 + mask.shape[0], x0:x0 + mask.shape[1]] = mask
             mask = frame_mask
-        return self.second_look.probabilities(rgb, whole.object_prob, mask, spot.x, spot.y)
+        q = self.second_look.probabilities(rgb, whole.object_prob, mask, spot.x, spot.y)
+        if self._ruled_out:
+            q = q.copy()
+            q[[c - 1 for c in self._ruled_out]] = 0.0
+            q = q / q.sum() if q.sum() > 0 else q
+        return q
 
     def scene(self) -> dict:
         """SPEC §8 scene JSON: the selected objects in attention order."""

@@ -38,6 +38,21 @@ class Prediction:
         """h×w part class (argmax; 0 = no functional part)."""
         return self.part_prob.argmax(axis=2).astype(np.uint8)
 
+    def without_objects(self, classes) -> "Prediction":
+        """The prediction with the object ``classes`` (1-based) ruled out: their
+        probabilities are set to 0 and every pixel's distribution renormalised over the
+        rest, ``P'(c) = P(c) / (1 − Σ_{r ∈ R} P(r))`` for c ∉ R. A pixel the ruled-out
+        classes held completely becomes background."""
+        classes = sorted({int(c) for c in classes})
+        if not classes:
+            return self
+        prob = self.object_prob.copy()
+        prob[..., classes] = 0.0
+        total = prob.sum(axis=2, keepdims=True)
+        empty = total[..., 0] <= 0
+        prob[empty, 0], total[empty] = 1.0, 1.0
+        return Prediction(prob / total, self.part_prob, self.origin, self.frame_shape)
+
     def full(self) -> "Prediction":
         """The same prediction on frame-sized maps (background outside the region)."""
         if self.frame_shape is None or (tuple(self.frame_shape) == self.object_prob.shape[:2]

@@ -76,7 +76,7 @@ def test_the_simulated_user_accepts_only_its_wish_on_what_it_pointed_at():
 
 def _perceived(names):
     """A perception stage that 'saw' ``names`` (the real one needs the weights)."""
-    def perceive(world, scenario, attempt=0):
+    def perceive(world, scenario, attempt=0, refused=()):
         scene = {"objects": [{"name": n, "confidence": 0.9} for n in names]}
         return D.Perception(scene, [], [], {}, 0.0)
     return perceive
@@ -95,18 +95,19 @@ def test_a_perception_mistake_is_reported_and_nothing_runs():
 
 
 def test_the_user_points_again_when_the_robot_shows_other_objects():
-    """Wrong objects, then nothing, then the right one: three pointings, each recorded; with
-    one attempt allowed the first mistake ends the run."""
+    """Wrong objects, then nothing, then the right one: three pointings, each recorded, the
+    object the user refused ruled out of the pointings after it; with one attempt allowed
+    the first mistake ends the run."""
     seen = iter([("cup",), (), ("mug",)])
     calls = []
 
-    def perceive(world, scenario, attempt=0):
-        calls.append(attempt)
+    def perceive(world, scenario, attempt=0, refused=()):
+        calls.append((attempt, refused))
         return _perceived(next(seen))(world, scenario)
 
     summary = D.run_demo(D.DemoConfig(attend=("mug",), intent="grasp", others=(),
                                       perception=perceive))
-    assert calls == [0, 1, 2]
+    assert calls == [(0, ()), (1, ("cup",)), (2, ("cup",))]
     assert summary["perception"]["attempts"] == [["cup"], [], ["mug"]]
     assert summary["perception"]["ok"] and summary["accepted"]["task"] == "grasp"
     assert "the robot showed cup; the user points again" in D.describe(summary)
@@ -114,7 +115,7 @@ def test_the_user_points_again_when_the_robot_shows_other_objects():
     calls.clear()
     once = D.run_demo(D.DemoConfig(attend=("mug",), intent="grasp", others=(), attempts=1,
                                    perception=perceive))
-    assert calls == [0] and once["perception"]["attempts"] == [["cup"]]
+    assert calls == [(0, ())] and once["perception"]["attempts"] == [["cup"]]
     assert once["success"] is False and once["failure"].startswith("perception selected cup")
 
 
@@ -150,7 +151,7 @@ def test_bad_options_are_one_line_errors(tmp_path, args, named):
     assert named in out.stderr
 
 
-def _seeing_what_is_pointed_at(world, scenario, attempt=0):
+def _seeing_what_is_pointed_at(world, scenario, attempt=0, refused=()):
     """A perception stage that sees exactly the objects pointed at, with default parts."""
     return D.Perception({"objects": [{"name": n, "confidence": 0.9} for n in scenario.attend]},
                         [], [], {}, 0.0)
@@ -200,7 +201,7 @@ def test_pointing_at_a_default_distractor_draws_another():
 def test_an_object_seen_without_parts_ends_the_run_cleanly():
     # Perception may find an object but none of its parts ("parts": {}); whatever the
     # engine makes of that, the demo reports a failed run instead of stopping with an error.
-    def perceive(world, scenario, attempt=0):
+    def perceive(world, scenario, attempt=0, refused=()):
         return D.Perception({"objects": [{"name": "switch", "confidence": 0.4, "parts": {}}]},
                             [], [], {}, 0.0)
     summary = D.run_demo(D.DemoConfig(perception=perceive))

@@ -37,7 +37,7 @@ def test_proposal_sequence_and_execution_stages():
 
 def seeing(objects_by_target):
     """A perception stage that 'sees' the given object dicts for each pointing's targets."""
-    def perceive(world, targets, seed, attempt):
+    def perceive(world, targets, seed, attempt, refused=()):
         return chain.Perception({"objects": objects_by_target(targets)}, [], [], {}, 0.0)
     return perceive
 
@@ -92,3 +92,33 @@ def test_a_perfect_perception_passes_every_check_before_the_arm(reasoner):
     assert record["success"] and record["right_part"] and record["second"]
     assert record["accepted"]["completed"]["objects"] == [record["second"], "chair"]
     assert record["pointings"] == 2 and record["proposals"] >= 1
+
+
+def test_a_refused_reading_is_ruled_out_of_the_next_pointing(reasoner):
+    # the bottle read as the can: the user refuses "can", and the next reading (with the
+    # can ruled out) names its runner-up, the bottle
+    calls = []
+
+    def perceive(world, targets, seed, attempt, refused=()):
+        calls.append(refused)
+        first = "bottle" if "can" in refused else "can"
+        return chain.Perception({"objects": [{"name": first}, {"name": "mug"}]},
+                                [], [], {}, 0.0)
+    record = trial(reasoner, ("bottle", "mug"), "pourOut", perceive)
+    assert calls == [(), ("can",)]
+    assert record["success"] and record["pointings"] == 2
+    assert record["shown"] == [[["can", "mug"], ["bottle", "mug"]]]
+
+
+def test_a_pointed_object_is_never_refused():
+    # the table shown alone when the knife and the table were pointed at: nothing to refuse
+    seen = iter([("table",), ("toothbrush", "table"), ("knife", "table")])
+    calls = []
+
+    def perceive(attempt, refused):
+        calls.append(refused)
+        return chain.Perception({"objects": [{"name": n} for n in next(seen)]}, [], [], {}, 0.0)
+    last, shown = chain.point(perceive, ("knife", "table"), attempts=3)
+    assert calls == [(), (), ("toothbrush",)]
+    assert shown == [("table",), ("toothbrush", "table"), ("knife", "table")]
+    assert last.selected == ("knife", "table")

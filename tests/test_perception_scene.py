@@ -271,3 +271,32 @@ def test_class_vote_compares_masks_of_windows_at_different_places():
     assert vote.update(flipped[18:68, 8:68], obj[18:68, 8:68] == 1, origin=(8, 18)) == 1
     # a mask of the same shape at a place it does not overlap: another instance, a new vote
     assert vote.update(flipped[18:68, 8:68], obj[18:68, 8:68] == 1, origin=(200, 18)) == 2
+
+
+def test_without_objects_renormalises_over_the_classes_left():
+    prob = np.array([[[0.1, 0.6, 0.3], [0.0, 1.0, 0.0]]], np.float32)     # 1×2 pixels
+    pred = Prediction(prob, np.ones((1, 2, 1), np.float32), origin=(3, 4))
+    out = pred.without_objects([1])
+    assert out.object_prob[0, 0] == pytest.approx([0.25, 0.0, 0.75])
+    assert out.object_prob[0, 1] == pytest.approx([1.0, 0.0, 0.0])      # all cupX: background
+    assert out.objects.tolist() == [[2, 0]] and out.origin == (3, 4)
+    assert pred.without_objects([]) is pred and pred.objects.tolist() == [[1, 1]]
+
+
+def test_a_refused_name_gives_the_reading_its_runner_up():
+    # the left object reads cupX (0.6) over toolY (0.35): refused, it is read as toolY
+    predictor = FakePredictor()
+    obj, part = label_maps()
+    prob = soft(obj, 3, 0.9)
+    prob[obj == 1] = (0.05, 0.6, 0.35)
+    predictor.prediction = Prediction(prob, soft(part, 4, 0.7))
+
+    def selected(**kwargs):
+        perceiver = Perceiver(predictor, dwell_frames=4, tolerance=1, **kwargs)
+        for f in frames_pointing([((25, 45), 8)], np.random.default_rng(0)):
+            perceiver.observe(f)
+        return [o["name"] for o in perceiver.scene()["objects"]]
+    assert selected() == ["cupX"]
+    assert selected(refused=("cupX",)) == ["toolY"]
+    with pytest.raises(Exception, match="'mugZ' is not a class"):
+        Perceiver(predictor, refused=("mugZ",))

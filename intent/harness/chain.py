@@ -56,15 +56,17 @@ def laser_frames(world, objects: Sequence[str], seed: int = 0,
                               frames_per_target=frames_per_target, attempt=attempt)
 
 
-def new_perceiver(rulebase, weights=None, threads: int = 1, predictor=None):
+def new_perceiver(rulebase, weights=None, threads: int = 1, predictor=None,
+                  refused: Sequence[str] = ()):
     """A fresh :class:`perception.pipeline.Perceiver` (an empty dwell history) over the
     shipped networks (or ``weights``, or an already loaded ``predictor``), restricted to the
-    rule base's default parts of each object."""
+    rule base's default parts of each object, with the object names the user ``refused``
+    for this pointing ruled out."""
     from perception.pipeline import Perceiver
     from perception.predictor import Predictor
 
     predictor = predictor if predictor is not None else Predictor(weights, threads=threads)
-    return Perceiver(predictor, allowed_parts=rulebase.default_parts)
+    return Perceiver(predictor, allowed_parts=rulebase.default_parts, refused=refused)
 
 
 @dataclass
@@ -86,8 +88,8 @@ class Perception:
         return tuple(o["name"] for o in self.scene["objects"])
 
 
-def true_perception(world, targets: Sequence[str], seed: int = 0, attempt: int = 0
-                    ) -> Perception:
+def true_perception(world, targets: Sequence[str], seed: int = 0, attempt: int = 0,
+                    refused: Sequence[str] = ()) -> Perception:
     """A perception stage that sees exactly the objects pointed at, in order, each with
     the parts the ontology gives it (no frames): what the chain does after perception."""
     return Perception({"objects": [{"name": t, "confidence": 1.0} for t in targets]},
@@ -108,6 +110,28 @@ def perceive(frames: Sequence, perceiver) -> Perception:
         if result.selected is not None:
             selected_at[result.selected] = k
     return Perception(perceiver.scene(), list(frames), log, selected_at, seconds)
+
+
+def point(perceive: Callable[[int, tuple[str, ...]], Perception], targets: Sequence[str],
+          attempts: int) -> tuple[Perception, list[tuple[str, ...]]]:
+    """The user points at ``targets`` until perception selects exactly them, at most
+    ``attempts`` times: ``perceive(attempt, refused) -> Perception``.
+
+    After each pointing the robot shows what it selected. The user refuses every name it
+    shows that was not pointed at ("not the remote") and points again, and the refused
+    names are ruled out of the next readings (:class:`perception.pipeline.Perceiver`'s
+    ``refused``): a hammer the network reads as a remote is named by its next most likely
+    class. Returns (the last pointing's perception, what each pointing selected).
+    """
+    targets = tuple(targets)
+    seen, shown, refused = None, [], []
+    for attempt in range(attempts):
+        seen = perceive(attempt, tuple(refused))
+        shown.append(seen.selected)
+        if seen.selected == targets:
+            break
+        refused += [n for n in seen.selected if n not in targets and n not in refused]
+    return seen, shown
 
 
 @dataclass
@@ -276,6 +300,6 @@ def execute(executor, steps: list[dict], on_step: Callable | None = None
 
 
 __all__ = ["CAMERA", "FRAMES_PER_TARGET", "LIQUID_DROPS", "build_world", "laser_frames",
-           "true_perception", "new_perceiver", "Perception", "perceive", "Proposals", "wants",
+           "true_perception", "new_perceiver", "Perception", "perceive", "point", "Proposals", "wants",
            "simulated_answers", "expected_candidate", "liquid_for", "fixed_object_moved",
            "second_object_needed", "complete", "execute"]

@@ -4,7 +4,8 @@
    liquid in the container a pour would empty;
 2. **laser** — the seated user dwells the laser on one object, or on two one after the
    other; when the robot's display shows other objects than the ones pointed at (or none),
-   the user points again, up to ``attempts`` times, with a new wobble of the hand;
+   the user refuses them and points again, up to ``attempts`` times, with a new wobble of
+   the hand, and perception rules the refused names out (:func:`intent.harness.chain.point`);
 3. **perception** — the shipped networks turn the frames into the SPEC §8 scene. Nothing
    is read from the simulator's labels here;
 4. **proposals** — the fused ranking (OT + OA + D-S) of that scene;
@@ -38,11 +39,13 @@ from intent.harness.demo.scenario import (DemoConfig, Scenario, check_scenario, 
 
 
 def render_and_perceive(world, scenario: Scenario, config: DemoConfig, rulebase,
-                        attempt: int = 0) -> chain.Perception:
-    """The default perception stage: the user's laser frames through the shipped networks."""
+                        attempt: int = 0, refused=()) -> chain.Perception:
+    """The default perception stage: the user's laser frames through the shipped networks,
+    the names the user ``refused`` ruled out."""
     frames = chain.laser_frames(world, scenario.attend, seed=scenario.seed,
                                 frames_per_target=config.frames_per_target, attempt=attempt)
-    perceiver = chain.new_perceiver(rulebase, config.weights, threads=config.threads)
+    perceiver = chain.new_perceiver(rulebase, config.weights, threads=config.threads,
+                                    refused=refused)
     return chain.perceive(frames, perceiver)
 
 
@@ -105,12 +108,11 @@ def ask_for_second_object(world, scenario: Scenario, config: DemoConfig, reasone
               "attempts": [], "single": accepted, "perception": None}
     if target is None:
         return record, None, f"{need.request()} — nothing on the table fits"
-    second = None
-    for attempt in range(config.attempts):
-        second = perception(world, replace(scenario, attend=(target,)), attempt)
-        record["attempts"].append(list(second.selected))
-        if second.selected == (target,):
-            break
+    pointed = replace(scenario, attend=(target,))
+    second, shown = chain.point(
+        lambda attempt, refused: perception(world, pointed, attempt, refused=refused),
+        (target,), config.attempts)
+    record["attempts"] = [list(s) for s in shown]
     record["perception"] = second
     if second.selected != (target,):
         return record, None, (f"perception selected {'+'.join(second.selected) or 'nothing'} "
@@ -161,8 +163,8 @@ def run_demo(config: DemoConfig | None = None) -> dict:
                           f"{'+'.join(scenario.attend)} (have {', '.join(tasks) or 'none'})")
     scenario = stage(scenario, config, reasoner)
     perception = config.perception or (
-        lambda world, scenario, attempt: render_and_perceive(world, scenario, config,
-                                                             rulebase, attempt))
+        lambda world, scenario, attempt, refused=(): render_and_perceive(
+            world, scenario, config, rulebase, attempt, refused))
     timing = {}
 
     t = time.perf_counter()
@@ -171,12 +173,10 @@ def run_demo(config: DemoConfig | None = None) -> dict:
     timing["world_s"] = time.perf_counter() - t
 
     t = time.perf_counter()
-    attempts = []          # what the robot showed after each pointing
-    for attempt in range(config.attempts):
-        seen = perception(world, scenario, attempt)
-        attempts.append(list(seen.selected))
-        if seen.selected == scenario.attend:
-            break
+    seen, shown = chain.point(
+        lambda attempt, refused: perception(world, scenario, attempt, refused=refused),
+        scenario.attend, config.attempts)
+    attempts = [list(s) for s in shown]    # what the robot showed after each pointing
     timing["perception_s"] = time.perf_counter() - t
     detected = seen.selected
     perception_ok = detected == scenario.attend

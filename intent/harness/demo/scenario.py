@@ -59,9 +59,9 @@ class DemoConfig:
     out: Path | None = None
     video: bool = True
     threads: int = 1                       # torch threads for perception (the machine is shared)
-    # The perception stage: (world, scenario, attempt) -> chain.Perception. None: the
-    # shipped networks on the rendered laser frames; another detector (or a test) may
-    # stand in for it.
+    # The perception stage: (world, scenario, attempt, refused=()) -> chain.Perception,
+    # ``refused`` the names the user refused at the earlier pointings. None: the shipped
+    # networks on the rendered laser frames; another detector (or a test) may stand in.
     perception: Callable | None = None
 
 

@@ -30,7 +30,8 @@ POINT_ATTEMPTS = 3     # pointings per target before the user gives up (as inten
 @dataclass
 class Setting:
     """How trials run. ``perception`` stands in for the shipped networks:
-    ``(world, targets, seed, attempt) -> chain.Perception`` (None: the real ones)."""
+    ``(world, targets, seed, attempt, refused=()) -> chain.Perception`` (None: the real
+    ones; ``refused``: the names the user refused at the earlier pointings)."""
 
     trials: int = 10
     seed: int = 0
@@ -68,13 +69,15 @@ class Context:
             self._predictor = Predictor(self.setting.weights, threads=self.setting.threads)
         return self._predictor
 
-    def perceive(self, world, targets, seed: int, attempt: int) -> chain.Perception:
+    def perceive(self, world, targets, seed: int, attempt: int, refused=()) -> chain.Perception:
         if self.setting.perception is not None:
-            return self.setting.perception(world, tuple(targets), seed, attempt)
+            return self.setting.perception(world, tuple(targets), seed, attempt,
+                                           refused=tuple(refused))
         frames = chain.laser_frames(world, targets, seed=seed,
                                     frames_per_target=self.setting.frames_per_target,
                                     attempt=attempt)
-        perceiver = chain.new_perceiver(self.rulebase, predictor=self.predictor)
+        perceiver = chain.new_perceiver(self.rulebase, predictor=self.predictor,
+                                        refused=refused)
         return chain.perceive(frames, perceiver)
 
     def new_reasoner(self, seed: int):
@@ -139,7 +142,7 @@ def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None]
     started = time.perf_counter()
     record = {"trial": index, "seed": seed, "success": False, "stage": None, "reason": "",
               "others": [], "second": None, "selected": [], "pointings": 0,
-              "proposals": 0, "accepted": None, "request": None, "right_part": None,
+              "shown": [], "proposals": 0, "accepted": None, "request": None, "right_part": None,
               "failed_step": None, "timing_s": {}}
     timing = record["timing_s"]
 
@@ -163,15 +166,15 @@ def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None]
         timing["world_s"] = time.perf_counter() - t
 
         def point(targets) -> tuple[chain.Perception | None, str | None]:
-            seen = None
-            for attempt in range(setting.attempts):
-                try:
-                    seen = context.perceive(world, targets, seed, attempt)
-                except PerceptionError as exc:        # the target is hidden from the user
-                    return None, str(exc)
-                record["pointings"] += 1
-                if seen.selected == tuple(targets):
-                    break
+            try:
+                seen, shown = chain.point(
+                    lambda attempt, refused: context.perceive(world, targets, seed, attempt,
+                                                              refused),
+                    targets, setting.attempts)
+            except PerceptionError as exc:            # the target is hidden from the user
+                return None, str(exc)
+            record["pointings"] += len(shown)
+            record["shown"].append([list(s) for s in shown])
             return seen, None
 
         t = time.perf_counter()
