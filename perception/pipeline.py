@@ -32,6 +32,13 @@ from perception.scene_builder import (InstanceRules, ObjectInstance, describe_in
 #: table and the chair (at most about 64 px long at 240×192) around a spot on it.
 WINDOW = (128, 160)
 
+#: px: a spot that moved less than this since the last frame's instance was held still on
+#: it (the hand's wobble is about 1 px a frame; moving to another object is a jump of tens).
+SPOT_STILL = 6.0
+#: An instance this many times larger than the one the spot was just on, about it, is the
+#: surface beneath it (the table about a knife, 30-60 px against thousands).
+SURFACE_RATIO = 8.0
+
 
 @dataclass
 class FrameResult:
@@ -81,14 +88,21 @@ class ClassVote:
     over the frames since the vote began. The vote begins afresh when the spot is on another
     instance: ``|M_t ∩ M_prev| < min_overlap · min(|M_t|, |M_prev|)`` for the last mask
     ``M_prev`` (frames without an instance between the two do not break it: a missed spot).
+    While the spot stays within ``SPOT_STILL`` px of the last instance's spot and neither
+    mask is ``SURFACE_RATIO`` times the other (the surface an object lies on, see
+    :class:`Underneath`), ``M_t`` grown by ``border`` px stands in for ``M_t``: a thin
+    object's few pixels are read as one class in one frame and another in the next, each
+    reading a different sliver of it, and the slivers only touch.
 
     With the second look (:mod:`perception.second_look`), its class distribution ``q_t`` of
     the frame's instance joins the vote: ``v_t(c) + look_weight · q_t(c)``.
     """
 
-    def __init__(self, min_overlap: float = 0.5, look_weight: float = 1.0):
+    def __init__(self, min_overlap: float = 0.5, look_weight: float = 1.0, border: int = 2):
         self.min_overlap = min_overlap
         self.look_weight = look_weight
+        self.border = border
+        self._spot: tuple[float, float] | None = None
         #: the last frame's evidence ``v_t(c) + look_weight · q_t(c)`` (index c − 1)
         self.frame: np.ndarray | None = None
         self._sum: np.ndarray | None = None
@@ -96,22 +110,28 @@ class ClassVote:
         self._origin: tuple[int, int] = (0, 0)
 
     def update(self, object_prob: np.ndarray, mask: np.ndarray, look: np.ndarray | None = None,
-               origin: tuple[int, int] = (0, 0)) -> int:
+               origin: tuple[int, int] = (0, 0), spot: tuple[float, float] | None = None
+               ) -> int:
         """Add one frame's instance (h×w×(1+n) probabilities, its h×w bool mask whose pixel
-        (0, 0) is frame pixel ``origin`` = (x0, y0), and the second look's n class
-        probabilities if any); return ĉ (1-based)."""
+        (0, 0) is frame pixel ``origin`` = (x0, y0), the second look's n class
+        probabilities if any, the spot's frame pixel if known); return ĉ (1-based)."""
         v = object_prob[mask].mean(axis=0)[1:]
         if look is not None:
             v = v + self.look_weight * look
         self.frame = v
-        if self._mask is None or not self._same_instance(mask, origin):
+        if self._mask is None or not self._same_instance(mask, origin, spot):
             self._sum = np.zeros_like(v)
         self._sum += v
-        self._mask, self._origin = mask, tuple(origin)
+        self._mask, self._origin, self._spot = mask, tuple(origin), spot
         return int(np.argmax(self._sum) + 1)
 
-    def _same_instance(self, mask: np.ndarray, origin: tuple[int, int]) -> bool:
-        smaller = min(int(mask.sum()), int(self._mask.sum()))
+    def _same_instance(self, mask: np.ndarray, origin: tuple[int, int], spot) -> bool:
+        sizes = (int(mask.sum()), int(self._mask.sum()))
+        smaller = min(sizes)
+        still = (spot is not None and self._spot is not None
+                 and np.hypot(spot[0] - self._spot[0], spot[1] - self._spot[1]) < SPOT_STILL)
+        if still and max(sizes) < SURFACE_RATIO * smaller:
+            mask = _grown(mask, self.border)
         return _overlap(mask, origin, self._mask, self._origin) >= self.min_overlap * smaller
 
 
@@ -123,6 +143,48 @@ def _overlap(a: np.ndarray, origin_a, b: np.ndarray, origin_b) -> int:
     if x0 >= x1 or y0 >= y1:
         return 0
     return int((a[y0 - ay:y1 - ay, x0 - ax:x1 - ax] & b[y0 - by:y1 - by, x0 - bx:x1 - bx]).sum())
+
+
+def _grown(mask: np.ndarray, px: int) -> np.ndarray:
+    """``mask`` dilated by ``px`` pixels (a square neighbourhood)."""
+    import cv2
+
+    return cv2.dilate(mask.astype(np.uint8), np.ones((2 * px + 1, 2 * px + 1), np.uint8)) > 0
+
+
+class Underneath:
+    """Whether a frame's instance is the surface the last instance lies on.
+
+    A spot on a thin object (a scoop, a toothbrush: a few pixels wide) straddles its edge,
+    and in some frames the majority under it is the table around it: the vote over the
+    object's frames would restart and its dwell break. A frame's instance ``M_t`` is taken
+    for the surface beneath the last one ``M_prev`` when the spot has moved less than
+    ``max_move`` px since ``M_prev``'s frame, ``M_t`` is at least ``ratio`` times larger,
+    hardly overlaps it (``|M_t ∩ M_prev| ≤ ¼ |M_prev|``: another region, not a bigger
+    reading of the same object) and surrounds it (``M_t`` grown by ``border`` px covers at
+    least half of ``M_prev``): the frame counts as a missed spot. A user who means the table
+    moves the laser onto it, away from the object.
+    """
+
+    def __init__(self, max_move: float = SPOT_STILL, ratio: float = SURFACE_RATIO,
+                 border: int = 2):
+        self.max_move, self.ratio, self.border = max_move, ratio, border
+        self._last = None          # (mask, origin, (x, y)) of the last frame's instance
+
+    def check(self, mask: np.ndarray, origin, x: float, y: float) -> bool:
+        """True when this frame's instance is the surface beneath the last one (which stays
+        the last); else it becomes the last and the answer is False."""
+        origin = tuple(origin)
+        if self._last is not None:
+            last, last_origin, (lx, ly) = self._last
+            size = int(last.sum())
+            if (np.hypot(x - lx, y - ly) < self.max_move and mask.sum() >= self.ratio * size
+                    and 4 * _overlap(mask, origin, last, last_origin) <= size
+                    and 2 * _overlap(_grown(mask, self.border), origin, last,
+                                     last_origin) >= size):
+                return True
+        self._last = (mask, origin, (x, y))
+        return False
 
 
 class Perceiver:
@@ -165,6 +227,7 @@ class Perceiver:
         self.look_weight = look_weight
         self.vote = ClassVote(look_weight=look_weight) if class_vote else None
         self.window = window
+        self.underneath = Underneath()
 
     @property
     def attention(self) -> tuple[str, ...]:
@@ -181,6 +244,9 @@ class Perceiver:
                           else self.predictor.predict_window(rgb, s.x, s.y, self.window))
             prediction = prediction.without_objects(self._ruled_out)
             region = instance_region(prediction, s.x, s.y, self.rules)
+            if region is not None and self.underneath.check(region[1], prediction.origin,
+                                                            s.x, s.y):
+                region = None          # the spot slipped onto what the object lies on
             if region is not None:
                 c, mask = region
                 look = None if self.second_look is None else self._second_look(rgb, prediction,
@@ -190,7 +256,8 @@ class Perceiver:
                     vote = ClassVote(look_weight=self.look_weight)
                 confidence = None
                 if vote is not None:
-                    c = vote.update(prediction.object_prob, mask, look, prediction.origin)
+                    c = vote.update(prediction.object_prob, mask, look, prediction.origin,
+                                    (s.x, s.y))
                     if look is not None:   # the frame's evidence for c, network and second look
                         confidence = float(vote.frame[c - 1]) / (1 + self.look_weight)
                 instance = describe_instance(prediction, c, mask, self.predictor.labels,

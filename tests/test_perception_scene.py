@@ -300,3 +300,70 @@ def test_a_refused_name_gives_the_reading_its_runner_up():
     assert selected(refused=("cupX",)) == ["toolY"]
     with pytest.raises(Exception, match="'mugZ' is not a class"):
         Perceiver(predictor, refused=("mugZ",))
+
+
+def test_class_vote_holds_over_slivers_of_a_still_spot():
+    """A thin object read as two classes, a different sliver in each frame: the slivers
+    overlap in a third of their pixels, and the vote holds while the spot stays still; a
+    spot that jumped starts afresh."""
+    from perception.pipeline import SPOT_STILL, ClassVote
+
+    obj = np.zeros((H, W), np.uint8)
+    left, right = obj.copy(), obj.copy()
+    left[40:46, 20:32] = 1                 # frame 1: the left sliver, read cupX (0.6)
+    right[40:46, 28:40] = 2                # frame 2: the right sliver, read toolY (0.5)
+    p_left, p_right = soft(left, 3, 0.6), soft(right, 3, 0.5)
+    p_right[right == 2] = (0.05, 0.45, 0.5)
+    for spot_2, expected in (((30.0, 43.0), 1), ((30.0 + SPOT_STILL + 20, 43.0), 2)):
+        vote = ClassVote()
+        assert vote.update(p_left, left == 1, spot=(29.0, 43.0)) == 1
+        assert vote.update(p_right, right == 2, spot=spot_2) == expected
+    vote = ClassVote()                     # no spot given: masks alone decide, as before
+    vote.update(p_left, left == 1)
+    assert vote.update(p_right, right == 2) == 2
+
+
+def test_a_spot_slipping_onto_the_surface_beneath_does_not_break_the_vote():
+    """A 4 px high object on a table, the spot on its lower edge, its class flickering
+    (cupX 0.6 or toolY 0.5 over cupX 0.45), and in every third frame the network reads it a
+    pixel thinner so that the spot's disc is mostly on the table. Those frames count as
+    missed spots, not as the table, so the vote over the object's frames holds and it
+    dwells; without the rule each table frame restarts the vote and the flicker never
+    dwells."""
+    from perception.pipeline import Underneath
+
+    labels = LabelSpace(("cupX", "toolY", "tableZ"), ("handleP",))
+    table = np.zeros((H, W), np.uint8)
+    table[10:90, 5:125] = 3
+    obj, thin = table.copy(), table.copy()
+    obj[40:44, 20:60] = 1                  # the object on it
+    thin[40:43, 20:60] = 1                 # the same, read a pixel thinner
+    parts = soft(np.zeros_like(obj), 2, 0.9)
+    as_cup = Prediction(soft(obj, 4, 0.6), parts)
+    as_tool = soft(obj, 4, 0.5)
+    as_tool[obj == 1] = (0.02, 0.45, 0.5, 0.03)
+    cycle = [as_cup, Prediction(soft(thin, 4, 0.6), parts), Prediction(as_tool, parts)]
+
+    class Slipping(FakePredictor):
+        def __init__(self):
+            self.labels, self.spot_verifier, self.calls = labels, None, 0
+
+        def predict(self, frame, native=False):
+            self.calls += 1
+            return cycle[(self.calls - 1) % 3]
+    base = np.full((H, W, 3), 100, np.uint8)
+    frame = draw_spot(base, (40.0, 43.0), SpotStyle("red", 2.5, 4.5, 0.85, 0.85))
+    for rule in (True, False):
+        perceiver = Perceiver(Slipping(), dwell_frames=5, tolerance=1)
+        if not rule:
+            perceiver.underneath.check = lambda *args: False
+        names = [perceiver.observe(frame).pointed for _ in range(9)]
+        if rule:
+            assert names == ["cupX", None, "cupX"] * 3 and perceiver.attention == ("cupX",)
+        else:
+            assert names == ["cupX", "tableZ", "toolY"] * 3 and perceiver.attention == ()
+    # the table far from the last object is the table: the user moved onto it
+    under = Underneath()
+    assert not under.check(obj == 1, (0, 0), 40.0, 43.0)
+    assert under.check(thin == 3, (0, 0), 41.0, 43.0)
+    assert not under.check(thin == 3, (0, 0), 100.0, 70.0)
