@@ -32,6 +32,10 @@ IMPACT_SPEED = 0.15               # m/s: a tap, not a placement (a set-down clos
 BLOWS = 2
 POUND_RAISE = 0.10                # m above the surface a blow starts
 POUND_SPEED = 0.35                # m/s commanded
+# m below the first touch a blow is aimed (the guard stops it at the touch), deepest first:
+# the spot is chosen so that the arm can draw that line, or the blow slows to a set-down
+# at its end; where no free spot allows 5 cm, 2 cm (the other stroke actions' depth)
+POUND_THROUGH = (0.05, 0.02)
 SPOT_TRIES = 6                    # free spots tried for the tool's way down
 BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
@@ -57,24 +61,27 @@ def tool_frame(tu: ToolUse, obj: str, part: str) -> tuple[np.ndarray, np.ndarray
     return u, point
 
 
-def _held_onto_surface(tu: ToolUse, action: str, obj: str, part: str, target):
+def _held_onto_surface(tu: ToolUse, action: str, obj: str, part: str, target,
+                       **approach):
     """The start shared by the stroke actions: their label, the check that the tool is
-    held, and its part brought onto the target's surface. ``(label, failure, frame)``:
-    ``failure`` is a failed :class:`Result` or None, ``frame`` as :meth:`_to_surface`."""
+    held, and its part brought onto the target's surface (``approach``: keywords of
+    :func:`to_surface`). ``(label, failure, frame)``: ``failure`` is a failed
+    :class:`Result` or None, ``frame`` as :func:`to_surface`."""
     label = f"{action} {part}({obj}) → {tu.target_name(target)}"
     failed = tu.not_held(action, label, obj)
     if failed:
         return label, failed, None
     tu.engage(target)
-    failed, frame = to_surface(tu, action, label, obj, part, target, CUT_TILT)
+    failed, frame = to_surface(tu, action, label, obj, part, target, CUT_TILT, **approach)
     return label, failed, frame
 
 
 def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target,
-               tilt: float, raise_by: float = 0.06):
+               tilt: float, raise_by: float = 0.06, through: float = 0.02):
     """Bring the held tool part, tilted ``tilt`` (its end down), above a free spot of the
-    target and lower it until it touches. Returns (None, frame) or (Result, None);
-    frame = (u, rot, spot, contact tcp height)."""
+    target and lower it until it touches: a spot where the arm can draw a line from
+    ``raise_by`` + 4 cm above the surface to ``through`` below it. Returns (None, frame) or
+    (Result, None); frame = (u, rot, spot, contact tcp height)."""
     u, point = tool_frame(tu, obj, part)
     spots = free_spots(tu.world, obj, target)
     if not spots:
@@ -91,7 +98,7 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
     reason, lowered = "", False
     for spot in spots[:SPOT_TRIES]:
         above_pos, rot = tcp_for(tu.arm, point, spot + [0, 0, raise_by], turn, tcp0)
-        below_pos, _ = tcp_for(tu.arm, point, spot - [0, 0, 0.02], turn, tcp0)
+        below_pos, _ = tcp_for(tu.arm, point, spot - [0, 0, through], turn, tcp0)
         plan = plan_poses(tu.arm, [("above the spot", above_pos + [0, 0, 0.04], rot),
                                    ("above the spot", above_pos, rot),
                                    ("the surface", below_pos, rot)], label,
@@ -231,7 +238,12 @@ def brush_with(tu: ToolUse, obj: str, part: str, target) -> Result:
 
 def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:
     """Strike the target (the table by default) ``BLOWS`` times with the held part."""
-    label, failed, frame = _held_onto_surface(tu, "poundWith", obj, part, target)
+    for through in POUND_THROUGH:      # a failed plan has not moved the arm: try the next
+        label, failed, frame = _held_onto_surface(tu, "poundWith", obj, part, target,
+                                                  raise_by=POUND_RAISE - 0.04,
+                                                  through=through)
+        if failed is None or "unreachable" not in failed.reason:
+            break
     if failed:
         return failed
     _, rot, _, contact = frame
@@ -260,7 +272,7 @@ def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:
                 reason = motion.reason
                 break
             state.update(prev=None, speed=None, first=None)
-            tu.arm.move_line(contact - [0, 0, 0.05], rot, speed=POUND_SPEED,
+            tu.arm.move_line(contact - [0, 0, through], rot, speed=POUND_SPEED,
                              what="blow", guard=lambda: state["first"] is not None)
             tu.arm.wait(0.1)
             if state["first"] is None:

@@ -194,6 +194,35 @@ def test_pound_hits_the_table_with_the_head_fast_enough():
     assert len(fast) >= ST.BLOWS                          # blows, not a set-down
 
 
+def test_a_blow_is_aimed_through_the_surface_as_deep_as_the_arm_can_draw(monkeypatch):
+    """The spot is chosen for a line 5 cm through the table (the blow ends its slowing down
+    below the surface); where no spot allows it, the blow is aimed 2 cm through. Each blow
+    aims at the depth its spot was chosen for."""
+    world, arm, _, use, _ = held(("hammer",), "hammer", seed=0)
+    tried, lines = [], []
+    to_surface = ST.to_surface
+
+    def deep_unreachable(*args, through=0.02, **kwargs):
+        tried.append(through)
+        if through > 0.03:
+            return ST.Result("poundWith", False, "the surface unreachable in a straight "
+                                                 "line from the above the spot"), None
+        return to_surface(*args, through=through, **kwargs)
+    monkeypatch.setattr(ST, "to_surface", deep_unreachable)
+    move_line = arm.move_line
+
+    def recording(pos, *args, **kwargs):
+        if kwargs.get("what") in ("raise", "blow"):
+            lines.append(np.array(pos))
+        return move_line(pos, *args, **kwargs)
+    monkeypatch.setattr(arm, "move_line", recording)
+    result = run(use, "poundWith", "hammer", "poundingPart", None)
+    assert tried == list(ST.POUND_THROUGH) and len(lines) == 2 * ST.BLOWS
+    for raised, blow in zip(lines[::2], lines[1::2]):        # contact + 10 cm, contact - 2 cm
+        assert raised[2] - blow[2] == pytest.approx(ST.POUND_RAISE + ST.POUND_THROUGH[-1])
+    assert "impact speeds" in result.reason
+
+
 def test_a_slow_blow_is_no_pound(monkeypatch):
     monkeypatch.setattr(ST, "POUND_SPEED", 0.01)
     _, _, _, use, _ = held(("hammer",), "hammer", seed=0)
