@@ -40,6 +40,7 @@ SPOT_TRIES = 6                    # free spots tried for the tool's way down
 BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
+BRUSH_LIFT = 0.015                # m the brush is carried back above the surface
 
 
 def tool_frame(tu: ToolUse, obj: str, part: str) -> tuple[np.ndarray, np.ndarray]:
@@ -94,7 +95,8 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
     others = frozenset(range(tu.model.ngeom)) - held - tu.arm.robot_geoms
     # The free spots, best first, until the tool comes down onto one: the line down is
     # checked from the planned pose above it, and one that proves out of reach as the arm
-    # goes (it stands a hair off the plan) hands over to the next spot.
+    # goes (it stands a hair off the plan), or where something else is touched first,
+    # hands over to the next spot.
     reason, lowered = "", False
     for spot in spots[:SPOT_TRIES]:
         above_pos, rot = tcp_for(tu.arm, point, spot + [0, 0, raise_by], turn, tcp0)
@@ -114,24 +116,27 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
         motion = tu.arm.move_line(below_pos, rot, speed=0.04, what="down to the surface",
                                   guard=lambda: touching(tu.data, held, others)
                                   or tu.arm.hand_touches(others))
-        if motion.stopped_by_guard:
+        if motion.stopped_by_guard and touching(tu.data, tool, surface):
             break
+        lowered = True
+        if motion.stopped_by_guard:
+            # Something else first (a neighbour under the fingers, the tool's other end):
+            # back up and take the next spot.
+            touched = tu.world.describe(touched_by(tu.data, held) - held
+                                        | (tu.arm.touched() - held))
+            reason = (f"{label}: touched {touched} first, not {tu.target_name(target)} "
+                      f"with {part}")
+            tu.arm.move_line(above_pos, rot, speed=0.04, what="back above the spot")
+            continue
         reason = f"{label}: never reached {tu.target_name(target)}"
         if motion.ok:        # down to the spot and nothing there
             tu.lift_away()
             return Result(action, False, reason), None
         reason += f" ({motion.reason})"
-        lowered = True
     else:
         if lowered:
             tu.lift_away()
         return Result(action, False, reason), None
-    if not touching(tu.data, tool, surface):
-        touched = tu.world.describe(touched_by(tu.data, held) - held
-                                    | (tu.arm.touched() - held))
-        tu.lift_away()
-        return Result(action, False, f"{label}: touched {touched} first, not "
-                                     f"{tu.target_name(target)} with {part}"), None
     return None, (u, rot, spot, tu.arm.tcp_pose()[0])
 
 
@@ -224,16 +229,50 @@ def cut_with(tu: ToolUse, obj: str, part: str, target) -> Result:
 
 
 def brush_with(tu: ToolUse, obj: str, part: str, target) -> Result:
-    """Sweep the held brush's part back and forth on the target (the table by default)."""
-    def judge(lengths):
-        made = sum(1 for x in lengths if x >= BRUSH_LENGTH)
-        return (made >= BRUSH_STROKES, f"{made} stroke(s) of >= {BRUSH_LENGTH * 100:.0f} cm "
-                f"with {part} on {tu.target_name(target)} (need {BRUSH_STROKES})",
-                {"strokes_m": lengths, "strokes": made})
-    # Strokes along the handle (a sideways sweep twists the brush in a friction grip
-    # about the contacts' normals, the grip's weak direction).
-    return _stroked(tu, "brushWith", obj, part, target,
-                    (-BRUSH_SWEEP, BRUSH_SWEEP, -BRUSH_SWEEP), judge)
+    """Sweep the held brush's part over the target (the table by default): ``BRUSH_STROKES``
+    strokes drawn towards the handle, the brush carried back above the surface between
+    them. Strokes go along the handle (a sideways sweep twists the brush in a friction grip
+    about the contacts' normals, the grip's weak direction) and are drawn, not pushed: a
+    brush pushed head first pivots in the grip and lifts off (0-4 mm of a 6 cm push in
+    contact, against 5.8 cm drawn)."""
+    label, failed, frame = _held_onto_surface(tu, "brushWith", obj, part, target)
+    if failed:
+        return failed
+    u, rot, _, _ = frame
+    tool = tu.world.part_geoms(obj, part)
+    surface = tu.target_geoms(target)
+    lengths, reason = [], ""
+    for k in range(BRUSH_STROKES):
+        if k:
+            reason = _back_above(tu, tool, surface, BRUSH_SWEEP * u, rot)
+            if reason:
+                break
+        made, reason = strokes(tu, obj, part, target, [-BRUSH_SWEEP * u], rot, label)
+        lengths += made
+        if reason:
+            break
+    made = sum(1 for x in lengths if x >= BRUSH_LENGTH)
+    text = (f"{made} stroke(s) of >= {BRUSH_LENGTH * 100:.0f} cm with {part} on "
+            f"{tu.target_name(target)} (need {BRUSH_STROKES})")
+    if reason:
+        text += f"; {reason}"
+    return tu.finish("brushWith", label, made >= BRUSH_STROKES and not reason, text,
+                     {"strokes_m": lengths, "strokes": made}, obj)
+
+
+def _back_above(tu: ToolUse, tool, surface, offset, rot) -> str:
+    """Lift the tool ``BRUSH_LIFT``, carry it by ``offset`` (horizontal) and lower it until
+    its part touches the surface again; the reason it could not, or ""."""
+    pos = tu.arm.tcp_pose()[0]
+    for goal, what, guard in (
+            (pos + [0, 0, BRUSH_LIFT], "lift off the surface", None),
+            (pos + offset + [0, 0, BRUSH_LIFT], "back above the surface", None),
+            (pos + offset - [0, 0, CUT_PRESS], "down to the surface",
+             lambda: touching(tu.data, tool, surface))):
+        motion = tu.arm.move_line(goal, rot, speed=0.05, what=what, guard=guard)
+        if not motion.ok:
+            return motion.reason
+    return ""
 
 
 def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:

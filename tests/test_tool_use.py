@@ -230,13 +230,46 @@ def test_a_slow_blow_is_no_pound(monkeypatch):
     assert not result.success and "impact speeds" in result.reason
 
 
-def test_brush_makes_two_strokes_in_contact():
+def test_a_spot_where_the_tool_meets_something_else_first_hands_over_to_the_next(monkeypatch):
+    """The first way down is stopped by a touch that is not the brush on the table (as a
+    finger meeting a neighbour would stop it): the arm backs up and brushes the table at the
+    next free spot."""
+    from robot.control import Motion
+
+    world, arm, _, use, _ = held(("toothbrush",), "toothbrush", seed=0)
+    move_line, downs = arm.move_line, []
+
+    def first_down_stopped(pos, *args, **kwargs):
+        if kwargs.get("what") == "down to the surface":
+            downs.append(np.array(pos))
+            if len(downs) == 1:
+                return Motion(True, "stopped on contact", stopped_by_guard=True)
+        return move_line(pos, *args, **kwargs)
+    monkeypatch.setattr(arm, "move_line", first_down_stopped)
+    result = run(use, "brushWith", "toothbrush", "brushingPart", None)
+    assert result.success, result.reason
+    assert len(downs) >= 2 and np.linalg.norm(downs[1][:2] - downs[0][:2]) > 0.005
+
+
+def test_brush_makes_two_strokes_in_contact(monkeypatch):
+    """Two strokes in contact, both drawn the same way (towards the handle: a pushed brush
+    lifts off), the brush carried back between them."""
     world, arm, _, use, _ = held(("toothbrush",), "toothbrush", seed=0)
     strokes = contact_travel(arm, world.part_geoms("toothbrush", "brushingPart"),
                              [world.table_geom])
+    move_line, drawn = arm.move_line, []
+
+    def recording(pos, *args, **kwargs):
+        start = arm.tcp_pose()[0]
+        motion = move_line(pos, *args, **kwargs)
+        if kwargs.get("what") == "stroke":
+            drawn.append((arm.tcp_pose()[0] - start)[:2])
+        return motion
+    monkeypatch.setattr(arm, "move_line", recording)
     result = run(use, "brushWith", "toothbrush", "brushingPart", None)
     assert result.success, result.reason
     assert sum(1 for x in strokes() if x >= 0.03) >= 2
+    assert len(drawn) == ST.BRUSH_STROKES and float(drawn[0] @ drawn[1]) > 0
 
 
 def test_scoop_slides_on_the_table():
