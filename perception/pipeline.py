@@ -128,9 +128,7 @@ class ClassVote:
     def _same_instance(self, mask: np.ndarray, origin: tuple[int, int], spot) -> bool:
         sizes = (int(mask.sum()), int(self._mask.sum()))
         smaller = min(sizes)
-        still = (spot is not None and self._spot is not None
-                 and np.hypot(spot[0] - self._spot[0], spot[1] - self._spot[1]) < SPOT_STILL)
-        if still and max(sizes) < SURFACE_RATIO * smaller:
+        if _still(spot, self._spot) and max(sizes) < SURFACE_RATIO * smaller:
             mask = _grown(mask, self.border)
         return _overlap(mask, origin, self._mask, self._origin) >= self.min_overlap * smaller
 
@@ -143,6 +141,13 @@ def _overlap(a: np.ndarray, origin_a, b: np.ndarray, origin_b) -> int:
     if x0 >= x1 or y0 >= y1:
         return 0
     return int((a[y0 - ay:y1 - ay, x0 - ax:x1 - ax] & b[y0 - by:y1 - by, x0 - bx:x1 - bx]).sum())
+
+
+def _still(spot, last, max_move: float = SPOT_STILL) -> bool:
+    """Whether the spot at ``spot`` (x, y) is less than ``max_move`` px from ``last``
+    (None for either: not known to be still)."""
+    return (spot is not None and last is not None
+            and float(np.hypot(spot[0] - last[0], spot[1] - last[1])) < max_move)
 
 
 def _grown(mask: np.ndarray, px: int) -> np.ndarray:
@@ -176,9 +181,9 @@ class Underneath:
         the last); else it becomes the last and the answer is False."""
         origin = tuple(origin)
         if self._last is not None:
-            last, last_origin, (lx, ly) = self._last
+            last, last_origin, last_spot = self._last
             size = int(last.sum())
-            if (np.hypot(x - lx, y - ly) < self.max_move and mask.sum() >= self.ratio * size
+            if (_still((x, y), last_spot, self.max_move) and mask.sum() >= self.ratio * size
                     and 4 * _overlap(mask, origin, last, last_origin) <= size
                     and 2 * _overlap(_grown(mask, self.border), origin, last,
                                      last_origin) >= size):
@@ -280,7 +285,8 @@ class Perceiver:
         if self._ruled_out:
             q = q.copy()
             q[[c - 1 for c in self._ruled_out]] = 0.0
-            q = q / q.sum() if q.sum() > 0 else q
+            total = q.sum()
+            q = q / total if total > 0 else q
         return q
 
     def scene(self) -> dict:

@@ -215,8 +215,8 @@ def _scoop_surface(tu: ToolUse, label, obj, part, target) -> Result:
     failed, frame = to_surface(tu, "scoopWith", label, obj, part, target, CUT_TILT)
     if failed:
         return failed
-    u, rot, _, _ = frame
-    lengths, reason = strokes(tu, obj, part, target, [0.06 * u, -0.06 * u], rot, label)
+    lengths, reason = strokes(tu, obj, part, target, [0.06 * frame.u, -0.06 * frame.u],
+                              frame.rot, label)
     best = max(lengths or [0.0])
     ok = best >= SCOOP_PASS and not reason
     text = (f"no cavity: {part} slid {best * 100:.1f} cm along "

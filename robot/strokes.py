@@ -15,6 +15,7 @@ The checks (SPEC §10):
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -37,6 +38,7 @@ POUND_SPEED = 0.35                # m/s commanded
 # at its end; where no free spot allows 5 cm, 2 cm (the other stroke actions' depth)
 POUND_THROUGH = (0.05, 0.02)
 SPOT_TRIES = 6                    # free spots tried for the tool's way down
+APPROACH_ABOVE = 0.04             # m above the raised pose the planned way down starts
 BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
@@ -67,7 +69,7 @@ def _held_onto_surface(tu: ToolUse, action: str, obj: str, part: str, target,
     """The start shared by the stroke actions: their label, the check that the tool is
     held, and its part brought onto the target's surface (``approach``: keywords of
     :func:`to_surface`). ``(label, failure, frame)``: ``failure`` is a failed
-    :class:`Result` or None, ``frame`` as :func:`to_surface`."""
+    :class:`Result` or None, ``frame`` the :class:`OnSurface` of :func:`to_surface`."""
     label = f"{action} {part}({obj}) → {tu.target_name(target)}"
     failed = tu.not_held(action, label, obj)
     if failed:
@@ -77,47 +79,71 @@ def _held_onto_surface(tu: ToolUse, action: str, obj: str, part: str, target,
     return label, failed, frame
 
 
+class OnSurface(NamedTuple):
+    """Where :func:`to_surface` left the tool: its part on the surface at ``spot``."""
+    u: np.ndarray          # horizontal direction from the grip to the tool part
+    rot: np.ndarray        # the TCP's rotation
+    spot: np.ndarray
+    contact: np.ndarray    # the TCP's position at the touch
+    through: float         # m below the surface the arm can draw its line down to there
+
+
 def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target,
-               tilt: float, raise_by: float = 0.06, through: float = 0.02):
+               tilt: float, raise_by: float = 0.06, through: tuple[float, ...] = (0.02,)):
     """Bring the held tool part, tilted ``tilt`` (its end down), above a free spot of the
     target and lower it until it touches: a spot where the arm can draw a line from
-    ``raise_by`` + 4 cm above the surface to ``through`` below it. Returns (None, frame) or
-    (Result, None); frame = (u, rot, spot, contact tcp height)."""
+    ``raise_by`` + ``APPROACH_ABOVE`` above the surface to ``through[0]`` below it, or, where
+    no free spot allows that, to the next depth of ``through``. Returns (None,
+    :class:`OnSurface`) or (Result, None)."""
     u, point = tool_frame(tu, obj, part)
     spots = free_spots(tu.world, obj, target)
     if not spots:
         return Result(action, False, f"{label}: no free spot on {tu.target_name(target)}"), None
     turn = rotation(np.cross([0.0, 0.0, 1.0], u), tilt)
     tcp0 = tu.arm.tcp_pose()     # where the tool's point was read: each spot's poses from it
+    for depth in through:
+        failed, frame, moved = _down_at_a_spot(tu, action, label, obj, part, target, spots,
+                                               point, turn, tcp0, raise_by, depth)
+        if failed is None or moved:
+            break
+    if frame is None:
+        return failed, None
+    return None, OnSurface(u, *frame, depth)
+
+
+def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point, turn, tcp0,
+                    raise_by: float, depth: float):
+    """The free spots, best first, until the tool comes down onto one: the line down to
+    ``depth`` below the surface is checked from the planned pose above it, and a spot that
+    proves out of reach as the arm goes (it stands a hair off the plan), or where something
+    else is touched first, hands over to the next. ``(failure, (rot, spot, contact),
+    moved)``: ``moved`` is False when no spot had a plan (the arm stayed where it was)."""
     tool = tu.world.part_geoms(obj, part)
     surface = tu.target_geoms(target)
     held = frozenset(tu.world.body_geoms(obj))
     others = frozenset(range(tu.model.ngeom)) - held - tu.arm.robot_geoms
-    # The free spots, best first, until the tool comes down onto one: the line down is
-    # checked from the planned pose above it, and one that proves out of reach as the arm
-    # goes (it stands a hair off the plan), or where something else is touched first,
-    # hands over to the next spot.
-    reason, lowered = "", False
+    reason, lowered, moved = "", False, False
     for spot in spots[:SPOT_TRIES]:
         above_pos, rot = tcp_for(tu.arm, point, spot + [0, 0, raise_by], turn, tcp0)
-        below_pos, _ = tcp_for(tu.arm, point, spot - [0, 0, through], turn, tcp0)
-        plan = plan_poses(tu.arm, [("above the spot", above_pos + [0, 0, 0.04], rot),
+        below_pos, _ = tcp_for(tu.arm, point, spot - [0, 0, depth], turn, tcp0)
+        plan = plan_poses(tu.arm, [("above the spot", above_pos + [0, 0, APPROACH_ABOVE], rot),
                                    ("above the spot", above_pos, rot),
                                    ("the surface", below_pos, rot)], label,
                           held=tu.prim.held_geoms(), free=(), lines=((0, 2),))
         if not plan.ok:
             reason = plan.reason
             continue
+        moved = True
         motion = tu.arm.move_joints(plan.joints[0])
         if motion.ok:
             motion = tu.arm.move_line(above_pos, rot, speed=0.08, what="above the spot")
         if not motion.ok:
-            return Result(action, False, f"{label}: {motion.reason}"), None
+            return Result(action, False, f"{label}: {motion.reason}"), None, moved
         motion = tu.arm.move_line(below_pos, rot, speed=0.04, what="down to the surface",
                                   guard=lambda: touching(tu.data, held, others)
                                   or tu.arm.hand_touches(others))
         if motion.stopped_by_guard and touching(tu.data, tool, surface):
-            break
+            return None, (rot, spot, tu.arm.tcp_pose()[0]), moved
         lowered = True
         if motion.stopped_by_guard:
             # Something else first (a neighbour under the fingers, the tool's other end):
@@ -131,13 +157,11 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
         reason = f"{label}: never reached {tu.target_name(target)}"
         if motion.ok:        # down to the spot and nothing there
             tu.lift_away()
-            return Result(action, False, reason), None
+            return Result(action, False, reason), None, moved
         reason += f" ({motion.reason})"
-    else:
-        if lowered:
-            tu.lift_away()
-        return Result(action, False, reason), None
-    return None, (u, rot, spot, tu.arm.tcp_pose()[0])
+    if lowered:
+        tu.lift_away()
+    return Result(action, False, reason), None, moved
 
 
 def _stroke_tracker(tu: ToolUse, tool, surface, body):
@@ -167,9 +191,13 @@ def _stroke_tracker(tu: ToolUse, tool, surface, body):
     return hook, close
 
 
-def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.05):
+def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.05,
+            carry_back: float | None = None):
     """Move the TCP through the horizontal ``legs`` (offsets, pressing ``CUT_PRESS``
-    down) and return the strokes made in contact, each as its length along its leg."""
+    down) and return the strokes made in contact, each as its length along its leg. With
+    ``carry_back`` each leg after the first starts where the one before started: the tool
+    lifted that far, carried back above the surface and lowered until it touches again
+    (strokes drawn one way only)."""
     tool = tu.world.part_geoms(obj, part)
     surface = tu.target_geoms(target)
     body = tu.world.object_body(obj)
@@ -181,6 +209,12 @@ def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.
         here = start
         flip = 1.0
         for k, leg in enumerate(legs):
+            if k and carry_back is not None:
+                reason = _back_above(tu, tool, surface, -flip * np.asarray(legs[k - 1], float),
+                                     rot, carry_back)
+                if reason:
+                    break
+                here = tu.arm.tcp_pose()[0] - [0, 0, CUT_PRESS]
             before = len(close())
             goal = here + flip * np.asarray(leg, float)
             motion = tu.arm.move_line(goal, rot, speed=speed, what="stroke")
@@ -202,15 +236,17 @@ def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.
     return lengths, reason
 
 
-def _stroked(tu: ToolUse, action: str, obj: str, part: str, target, legs, judge) -> Result:
+def _stroked(tu: ToolUse, action: str, obj: str, part: str, target, legs, judge,
+             carry_back: float | None = None) -> Result:
     """Bring the held part onto the target's surface and draw ``legs`` (multiples of the
-    part's long axis) on it; ``judge(lengths) -> (ok, text, details)`` reads the strokes in
-    contact. A stroke the arm could not draw fails the action with its reason."""
+    part's long axis) on it (``carry_back``: as :func:`strokes`); ``judge(lengths) -> (ok,
+    text, details)`` reads the strokes in contact. A stroke the arm could not draw fails
+    the action with its reason."""
     label, failed, frame = _held_onto_surface(tu, action, obj, part, target)
     if failed:
         return failed
-    u, rot, _, _ = frame
-    lengths, reason = strokes(tu, obj, part, target, [k * u for k in legs], rot, label)
+    lengths, reason = strokes(tu, obj, part, target, [k * frame.u for k in legs], frame.rot,
+                              label, carry_back=carry_back)
     ok, text, details = judge(lengths)
     if reason:
         text += f"; {reason}"
@@ -235,38 +271,22 @@ def brush_with(tu: ToolUse, obj: str, part: str, target) -> Result:
     about the contacts' normals, the grip's weak direction) and are drawn, not pushed: a
     brush pushed head first pivots in the grip and lifts off (0-4 mm of a 6 cm push in
     contact, against 5.8 cm drawn)."""
-    label, failed, frame = _held_onto_surface(tu, "brushWith", obj, part, target)
-    if failed:
-        return failed
-    u, rot, _, _ = frame
-    tool = tu.world.part_geoms(obj, part)
-    surface = tu.target_geoms(target)
-    lengths, reason = [], ""
-    for k in range(BRUSH_STROKES):
-        if k:
-            reason = _back_above(tu, tool, surface, BRUSH_SWEEP * u, rot)
-            if reason:
-                break
-        made, reason = strokes(tu, obj, part, target, [-BRUSH_SWEEP * u], rot, label)
-        lengths += made
-        if reason:
-            break
-    made = sum(1 for x in lengths if x >= BRUSH_LENGTH)
-    text = (f"{made} stroke(s) of >= {BRUSH_LENGTH * 100:.0f} cm with {part} on "
-            f"{tu.target_name(target)} (need {BRUSH_STROKES})")
-    if reason:
-        text += f"; {reason}"
-    return tu.finish("brushWith", label, made >= BRUSH_STROKES and not reason, text,
-                     {"strokes_m": lengths, "strokes": made}, obj)
+    def judge(lengths):
+        made = sum(1 for x in lengths if x >= BRUSH_LENGTH)
+        return (made >= BRUSH_STROKES, f"{made} stroke(s) of >= {BRUSH_LENGTH * 100:.0f} cm "
+                f"with {part} on {tu.target_name(target)} (need {BRUSH_STROKES})",
+                {"strokes_m": lengths, "strokes": made})
+    return _stroked(tu, "brushWith", obj, part, target, (-BRUSH_SWEEP,) * BRUSH_STROKES,
+                    judge, carry_back=BRUSH_LIFT)
 
 
-def _back_above(tu: ToolUse, tool, surface, offset, rot) -> str:
-    """Lift the tool ``BRUSH_LIFT``, carry it by ``offset`` (horizontal) and lower it until
-    its part touches the surface again; the reason it could not, or ""."""
+def _back_above(tu: ToolUse, tool, surface, offset, rot, lift: float) -> str:
+    """Lift the tool by ``lift``, carry it by ``offset`` (horizontal) and lower it until its
+    part touches the surface again; the reason it could not, or ""."""
     pos = tu.arm.tcp_pose()[0]
     for goal, what, guard in (
-            (pos + [0, 0, BRUSH_LIFT], "lift off the surface", None),
-            (pos + offset + [0, 0, BRUSH_LIFT], "back above the surface", None),
+            (pos + [0, 0, lift], "lift off the surface", None),
+            (pos + offset + [0, 0, lift], "back above the surface", None),
             (pos + offset - [0, 0, CUT_PRESS], "down to the surface",
              lambda: touching(tu.data, tool, surface))):
         motion = tu.arm.move_line(goal, rot, speed=0.05, what=what, guard=guard)
@@ -277,15 +297,12 @@ def _back_above(tu: ToolUse, tool, surface, offset, rot) -> str:
 
 def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:
     """Strike the target (the table by default) ``BLOWS`` times with the held part."""
-    for through in POUND_THROUGH:      # a failed plan has not moved the arm: try the next
-        label, failed, frame = _held_onto_surface(tu, "poundWith", obj, part, target,
-                                                  raise_by=POUND_RAISE - 0.04,
-                                                  through=through)
-        if failed is None or "unreachable" not in failed.reason:
-            break
+    label, failed, frame = _held_onto_surface(tu, "poundWith", obj, part, target,
+                                              raise_by=POUND_RAISE - APPROACH_ABOVE,
+                                              through=POUND_THROUGH)
     if failed:
         return failed
-    _, rot, _, contact = frame
+    rot, contact, through = frame.rot, frame.contact, frame.through
     tool = tu.world.part_geoms(obj, part)
     surface = tu.target_geoms(target)
     held = frozenset(tu.world.body_geoms(obj))

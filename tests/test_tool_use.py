@@ -198,17 +198,23 @@ def test_a_blow_is_aimed_through_the_surface_as_deep_as_the_arm_can_draw(monkeyp
     """The spot is chosen for a line 5 cm through the table (the blow ends its slowing down
     below the surface); where no spot allows it, the blow is aimed 2 cm through. Each blow
     aims at the depth its spot was chosen for."""
+    from robot.planning import Plan
+
     world, arm, _, use, _ = held(("hammer",), "hammer", seed=0)
     tried, lines = [], []
-    to_surface = ST.to_surface
+    plan_poses = ST.plan_poses
 
-    def deep_unreachable(*args, through=0.02, **kwargs):
-        tried.append(through)
-        if through > 0.03:
-            return ST.Result("poundWith", False, "the surface unreachable in a straight "
-                                                 "line from the above the spot"), None
-        return to_surface(*args, through=through, **kwargs)
-    monkeypatch.setattr(ST, "to_surface", deep_unreachable)
+    def deep_unreachable(arm_, poses, *args, **kwargs):
+        # the way down from the raised pose to the surface pose: raise + depth below
+        depth = round(float(poses[1][1][2] - poses[2][1][2])
+                      - (ST.POUND_RAISE - ST.APPROACH_ABOVE), 4)
+        if depth not in tried:
+            tried.append(depth)
+        if depth > 0.03:
+            return Plan((), "the surface unreachable in a straight line from the above "
+                            "the spot")
+        return plan_poses(arm_, poses, *args, **kwargs)
+    monkeypatch.setattr(ST, "plan_poses", deep_unreachable)
     move_line = arm.move_line
 
     def recording(pos, *args, **kwargs):

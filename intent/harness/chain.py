@@ -300,6 +300,6 @@ def execute(executor, steps: list[dict], on_step: Callable | None = None
 
 
 __all__ = ["CAMERA", "FRAMES_PER_TARGET", "LIQUID_DROPS", "build_world", "laser_frames",
-           "true_perception", "new_perceiver", "Perception", "perceive", "point", "Proposals", "wants",
-           "simulated_answers", "expected_candidate", "liquid_for", "fixed_object_moved",
+           "true_perception", "new_perceiver", "Perception", "perceive", "point", "Proposals",
+           "wants", "simulated_answers", "expected_candidate", "liquid_for", "fixed_object_moved",
            "second_object_needed", "complete", "execute"]
