@@ -9,7 +9,7 @@ mouth is all that is checked and the reason says so.
 The way: carried upright to beside the target, clear of its top; tilted open-loop until
 just before liquid would leave; from there servoed on the container's measured pose (a
 friction grip lets it turn in the hand), held until the drops have run out, tilted back
-halfway about the lip.
+halfway about the lip; all of it with the noslip post-solver on (``World.firm_grip``).
 """
 from __future__ import annotations
 
@@ -58,7 +58,16 @@ STREAM_LEAD = 0.006               # m
 
 
 def pour_with(tu: ToolUse, obj: str, part: str | None, target) -> Result:
-    """Pour from the held container ``obj`` into ``target`` = (object, containingPart)."""
+    """Pour from the held container ``obj`` into ``target`` = (object, containingPart).
+
+    In a firm grip throughout (:meth:`robot.world.World.firm_grip`): tipped past horizontal
+    the container's weight turns it in a soft-contact grip, and its lip drifts off the mark.
+    """
+    with tu.world.firm_grip():
+        return _pour(tu, obj, part, target)
+
+
+def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     label = f"pourWith {part or 'containingPart'}({obj}) → {tu.target_name(target)}"
     failed = tu.not_ready_to_fill("pourWith", label, obj, target, "pour into")
     if failed:

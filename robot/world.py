@@ -18,6 +18,7 @@ stand (``table``, ``floor`` or ``fixed``) all come from the files.
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import re
@@ -80,6 +81,13 @@ OBJECT_FRICTION = (0.5, 0.02, 0.0001)
 # Fingers add rolling friction (condim 6): a part held at one end (a hammer by its head)
 # pivots about the axis through the contacts unless the contacts resist rolling.
 FINGER_FRICTION = (1.5, 0.02, 0.002)
+# MuJoCo's contacts are soft: under a steady moment a friction grip creeps (the held object
+# turns in the hand by degrees per second) even where Coulomb friction would hold it still.
+# The noslip post-solver (MJCF option ``noslip_iterations``) removes that creep at about
+# twice the cost of a step, so it runs only where the creep decides the task
+# (:meth:`World.firm_grip`): a container held tipped past horizontal, which otherwise
+# slips out of the hand or turns its lip off the target (docs/robot.md, "Pouring").
+FIRM_GRIP_NOSLIP_ITERATIONS = 2
 
 _GEOM_NAME = re.compile(r"^(?P<object>[^/]+)/(?P<name>[A-Za-z_]+?)(?P<k>\d*)$")
 
@@ -230,6 +238,18 @@ class World:
             _attach_jaco(spec)
             self._kinematic = spec.compile()
         return self._kinematic
+
+    @contextlib.contextmanager
+    def firm_grip(self):
+        """Inside: the noslip post-solver runs after every step (FIRM_GRIP_NOSLIP_ITERATIONS),
+        so a friction grip holds without creeping; the model's own setting after."""
+        opt = self.model.opt
+        before = opt.noslip_iterations
+        opt.noslip_iterations = max(before, FIRM_GRIP_NOSLIP_ITERATIONS)
+        try:
+            yield
+        finally:
+            opt.noslip_iterations = before
 
     def reset(self) -> None:
         """Back to the built state: home pose, objects at their sampled placements."""

@@ -107,3 +107,19 @@ def test_look_at_points_the_camera_at_its_target():
     forward = -mat.reshape(3, 3)[:, 2]
     assert np.allclose(forward, [-1, 0, 0], atol=1e-9)
     assert math.isclose(mat.reshape(3, 3)[2, 1], 1.0, abs_tol=1e-9)   # camera up = world z
+
+
+def test_a_firm_grip_runs_the_noslip_solver_inside_only():
+    world = W.build_world(("cup",), seed=1, arm=False)
+    assert world.model.opt.noslip_iterations == 0
+    with world.firm_grip():
+        assert world.model.opt.noslip_iterations == W.FIRM_GRIP_NOSLIP_ITERATIONS
+    assert world.model.opt.noslip_iterations == 0
+    with pytest.raises(ZeroDivisionError):
+        with world.firm_grip():
+            1 / 0
+    assert world.model.opt.noslip_iterations == 0      # given back on the way out of an error
+    world.model.opt.noslip_iterations = 7               # a model that asks for more keeps it
+    with world.firm_grip():
+        assert world.model.opt.noslip_iterations == 7
+    assert world.model.opt.noslip_iterations == 7

@@ -19,6 +19,7 @@ from robot import strokes as ST  # noqa: E402
 from robot import tool_use as T  # noqa: E402
 from robot import world as W  # noqa: E402
 from robot.control import Arm  # noqa: E402
+from robot.planning import rotation  # noqa: E402
 from robot.primitives import Primitives  # noqa: E402
 
 
@@ -127,11 +128,14 @@ def test_pour_from_the_bottle_lands_most_drops_in_the_mug():
     for seed in (1, 2, 3):
         world, arm, prims, use, liquids = held(("bottle", "mug"), "bottle", seed=seed,
                                                liquid={"bottle": 12})
-        tilts = []
+        tilts, noslip = [], set()
         body = world.object_body("bottle")
         arm.step_hooks.append(lambda: tilts.append(math.degrees(math.acos(
             np.clip(world.data.xmat[body].reshape(3, 3)[2, 2], -1, 1)))))
+        arm.step_hooks.append(lambda: noslip.add(int(world.model.opt.noslip_iterations)))
         result = PO.pour_with(use, "bottle", "containingPart", ("mug", "containingPart"))
+        assert noslip == {W.FIRM_GRIP_NOSLIP_ITERATIONS}           # the whole pour in a firm grip
+        assert world.model.opt.noslip_iterations == 0              # and only the pour
         if not result.success:
             assert any(why in result.reason for why in ("slipped out", "not over", "drops in"))
             continue
@@ -141,6 +145,34 @@ def test_pour_from_the_bottle_lands_most_drops_in_the_mug():
         assert world.object_pose("mug")[1][2, 2] > math.cos(math.radians(5))   # mug upright
         assert prims.held == ("bottle", "holdingPart")
     assert landed >= 2
+
+
+def in_hand(arm, world, obj) -> np.ndarray:
+    """The object's orientation in the hand's frame (the test's own reading)."""
+    return arm.tcp_pose()[1].T @ world.data.xmat[world.object_body(obj)].reshape(3, 3)
+
+
+def test_a_firm_grip_holds_a_tipped_bowl_still_in_the_hand():
+    # The hand as if tipped 100° about its x axis (gravity turned instead, so that the
+    # grip alone is tried, not the arm's reach): the soft contacts let the bowl creep
+    # round in the fingers by degrees within 3 s; the noslip post-solver holds it.
+    turned = {}
+    for firm in (False, True):
+        world, arm, prims, _, _ = tools(("bowl",), seed=1)
+        assert G.grasp(prims, "bowl", "containingPart").success
+        before = in_hand(arm, world, "bowl")
+        x = arm.tcp_pose()[1][:, 0]
+        world.model.opt.gravity[:] = rotation(x, math.radians(100)) @ world.model.opt.gravity
+        if firm:
+            with world.firm_grip():
+                arm.wait(3.0)
+        else:
+            arm.wait(3.0)
+        after = in_hand(arm, world, "bowl")
+        turned[firm] = math.degrees(math.acos(np.clip((np.trace(before.T @ after) - 1) / 2,
+                                                      -1, 1)))
+        assert prims.held == ("bowl", "containingPart")
+    assert turned[True] < 0.5 < 2.0 < turned[False], turned
 
 
 def test_pour_needs_the_container_in_the_hand_and_a_receiver():
