@@ -86,7 +86,7 @@ FINGER_FRICTION = (1.5, 0.02, 0.002)
 # The noslip post-solver (MJCF option ``noslip_iterations``) removes that creep at about
 # twice the cost of a step, so it runs only where the creep decides the task
 # (:meth:`World.firm_grip`): a container held tipped past horizontal, which otherwise
-# slips out of the hand or turns its lip off the target (docs/robot.md, "Pouring").
+# slips out of the hand or turns its lip off the target (docs/robot.md, pourWith).
 FIRM_GRIP_NOSLIP_ITERATIONS = 2
 
 _GEOM_NAME = re.compile(r"^(?P<object>[^/]+)/(?P<name>[A-Za-z_]+?)(?P<k>\d*)$")
