@@ -336,3 +336,77 @@ def test_bad_options_are_one_line_errors(tmp_path, argv, says):
     assert done.returncode == 2
     assert done.stderr.count("\n") == 1 and says in done.stderr
     assert done.stderr.startswith("intent: error:")
+
+
+def test_not_the_object_takes_it_out_and_ranks_the_rest(client):
+    state = client.post("/api/point", json={"objects": PAIR}).json()
+    assert state["not_objects"] == []
+    state = client.post("/api/not", json={"object": "mug"}).json()
+    assert state["selected"] == ["bottle"] and state["not_objects"] == ["mug"]
+    assert state["proposal"]["objects"] == ["bottle"]          # the bottle alone, ranked again
+    assert "Not the mug" in state["message"]
+    error = one_line_error(client.post("/api/not", json={"object": "knife"}), 409)
+    assert "'knife' is not selected (selected: bottle)" in error
+    one_line_error(client.post("/api/not", json={"thing": "mug"}), 422)
+    one_line_error(client.post("/api/not", json={"object": 3}), 422)
+    state = client.post("/api/not", json={"object": "bottle"}).json()
+    assert state["selected"] == [] and state["proposal"] is None
+    assert state["not_objects"] == ["mug", "bottle"]
+    # a new selection starts with nothing refused
+    state = client.post("/api/point", json={"objects": ["knife"]}).json()
+    assert state["not_objects"] == [] and state["selected"] == ["knife"]
+    state = client.post("/api/answer", json={"yes": True}).json()
+    error = one_line_error(client.post("/api/not", json={"object": "knife"}), 409)
+    assert "ended with a yes" in error
+
+
+class _Table:
+    """A simulated table whose perception names the knife until the knife is refused, then
+    the mug (what the user clicked): the refusal must reach the perceiver."""
+    objects = ("knife", "mug")
+    width, height = 320, 240
+
+    def __init__(self):
+        self.refused = []
+
+    def point_at(self, x, y, refused=()):
+        from intent.harness import chain
+        self.refused.append(tuple(refused))
+        name = "mug" if "knife" in refused else "knife"
+        return chain.Perception({"objects": [{"name": name, "confidence": 0.9}]}, [], [], {}, 0.0)
+
+    def picture(self, *args):
+        return None
+
+    def close(self):
+        pass
+
+
+class _World:
+    def call(self, fn, *args, **kwargs):
+        return fn(*args, **kwargs)
+
+    def submit(self, fn, *args, **kwargs):
+        pass
+
+    def stop(self):
+        pass
+
+
+def test_a_click_after_not_the_knife_is_perceived_without_the_knife(tmp_path):
+    from intent.harness.serve.state import Controller
+    from intent.harness.serve.users import Users
+
+    table = _Table()
+    controller = Controller(RuleBase.load(), Users(tmp_path / "profiles"), "ann",
+                            table=table, world=_World())
+    state = controller.point_at(10, 10)
+    assert state["selected"] == ["knife"]
+    state = controller.not_object("knife")
+    assert state["selected"] == [] and state["not_objects"] == ["knife"]
+    state = controller.point_at(10, 10)
+    assert state["selected"] == ["mug"] and state["proposal"]["objects"] == ["mug"]
+    assert table.refused == [(), ("knife",)]
+    controller.point_objects([])                 # start over: nothing refused any more
+    controller.point_at(10, 10)
+    assert table.refused[-1] == ()

@@ -100,6 +100,21 @@ def test_keys_answer_and_a_press_right_after_a_new_question_answers_nothing(chro
     assert len(json.loads(served.controller.users.path("ann").read_text())["history"]) == 1
 
 
+def test_not_the_mug_is_a_button_under_the_selection(chrome, served):
+    open_page(chrome, served)
+    point(served)
+    shown(chrome)
+    buttons = chrome.find_elements("css selector", "#not-objects button")
+    assert [b.text for b in buttons] == ["Not the bottle", "Not the mug"]
+    buttons[1].click()
+    browser.wait_until(chrome, "return document.querySelectorAll('#not-objects button')"
+                               ".length === 1", what="the mug out of the selection")
+    state = httpx.get(served.base + "/api/state").json()
+    assert state["selected"] == ["bottle"] and state["not_objects"] == ["mug"]
+    assert state["proposal"]["objects"] == ["bottle"]
+    assert "Not the mug" in chrome.find_element("id", "message").text
+
+
 def test_scanning_moves_the_focus_on_the_users_timer_and_the_switch_chooses(chrome, served):
     open_page(chrome, served, scanning=True)
     assert chrome.find_element("id", "interval").text == "1.5 s"

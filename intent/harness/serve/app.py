@@ -213,6 +213,13 @@ def build_app(controller: Controller, token: str | None = None,
             raise Refused(422, f"'id' must be a proposal id (an integer), got {json.dumps(pid)}")
         return JSONResponse(await run_in_threadpool(controller.answer, data["yes"], pid))
 
+    async def post_not(request: Request):
+        data = await _json_body(request)
+        _fields(data, ("object",))
+        if "object" not in data:
+            raise Refused(422, "give the 'object' that was not the one pointed at")
+        return JSONResponse(await run_in_threadpool(controller.not_object, data["object"]))
+
     async def post_user(request: Request):
         data = await _json_body(request)
         _fields(data, ("name",))
@@ -306,6 +313,7 @@ def build_app(controller: Controller, token: str | None = None,
         Route("/api/events", events),
         Route("/api/point", post_point, methods=["POST"]),
         Route("/api/answer", post_answer, methods=["POST"]),
+        Route("/api/not", post_not, methods=["POST"]),
         Route("/api/user", post_user, methods=["POST"]),
         Route("/api/reset", post_reset, methods=["POST"]),
         Route("/api/frame.png", frame),

@@ -138,15 +138,16 @@ class SimTable:
         s = self.scale
         return (x + 0.5) / s - 0.5, (y + 0.5) / s - 0.5
 
-    def point_at(self, x: float, y: float) -> chain.Perception:
-        """The laser dwelling at picture pixel ``(x, y)``, through perception."""
+    def point_at(self, x: float, y: float, refused: Sequence[str] = ()) -> chain.Perception:
+        """The laser dwelling at picture pixel ``(x, y)``, through perception; the object
+        names the user ``refused`` (misread before) are never named."""
         from perception.synth import laser_frames_at
 
         self.pointings += 1
         frames = laser_frames_at(self.world, [self.to_frame(x, y)], seed=self.seed,
                                  frames_per_target=self.frames_per_target, labels=self.labels,
                                  config=self.config, attempt=self.pointings)
-        return chain.perceive(frames, self._perceiver())
+        return chain.perceive(frames, self._perceiver(refused))
 
     def point_at_objects(self, names: Sequence[str]) -> chain.Perception:
         """The laser dwelling on each named object in turn (as the demo), through perception."""
@@ -156,8 +157,8 @@ class SimTable:
                                     attempt=self.pointings)
         return chain.perceive(frames, self._perceiver())
 
-    def _perceiver(self):
-        return chain.new_perceiver(self.rulebase, predictor=self.predictor)
+    def _perceiver(self, refused: Sequence[str] = ()):
+        return chain.new_perceiver(self.rulebase, predictor=self.predictor, refused=refused)
 
     def object_pixel(self, name: str) -> tuple[int, int]:
         """The picture pixel nearest the middle of ``name``'s visible pixels (for scripts and

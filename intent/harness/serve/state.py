@@ -84,6 +84,7 @@ class _Round:
     proposals: chain.Proposals | None = None
     proposal_id: int | None = None                     # the id of proposals.current
     laser: tuple[float, float] | None = None           # where the user last pointed (picture px)
+    not_objects: list = field(default_factory=list)    # names the user said were misread
 
 
 class Controller:
@@ -157,7 +158,7 @@ class Controller:
                 self._message = None
                 self._publish()
             self._draw()
-            seen = self.world.call(table.point_at, x, y)
+            seen = self.world.call(table.point_at, x, y, refused=tuple(self._round.not_objects))
             with self._lock:
                 self._add_seen(seen)
         finally:
@@ -231,6 +232,32 @@ class Controller:
                 if proposals.current is None:
                     self._message = "No more proposals for this selection: point again."
             self._publish()
+        self._draw()
+        return self.state()
+
+    def not_object(self, name: str) -> dict:
+        """The user's "not the <name>": perception named an object the user did not point at.
+        It leaves the selection (the rest is ranked again) and, until the selection ends,
+        the next pointings never name it: their perceiver refuses it
+        (:func:`intent.harness.chain.new_perceiver`), so the object really pointed at is
+        named by its next most likely class."""
+        if not isinstance(name, str) or not name:
+            raise Refused(422, f"'object' must be the name of a selected object, got {name!r}")
+        with self._lock:
+            self._check_free()
+            if self._round.proposals is not None and self._round.proposals.accepted:
+                raise Refused(409, "the selection ended with a yes: point at an object first")
+            if name not in self._round.objects:
+                selected = ", ".join(self._round.objects) or "nothing"
+                raise Refused(409, f"{name!r} is not selected (selected: {selected})")
+            del self._round.objects[name]
+            self._round.not_objects.append(name)
+            self._message = f"Not the {name}: point again."
+            if self._round.objects:
+                self._rank()
+            else:
+                self._round.proposals = self._round.proposal_id = None
+                self._publish()
         self._draw()
         return self.state()
 
@@ -418,6 +445,7 @@ class Controller:
             "user": self.user,
             "users": sorted(set(self.users.names()) | {self.user}),
             "selected": list(r.objects),
+            "not_objects": list(r.not_objects),
             "scene": {"objects": [dict(o) for o in r.objects.values()]},
             "proposal": None if current is None else self._proposal(current, r.proposal_id),
             "refused": [] if proposals is None else

@@ -99,6 +99,20 @@ function render(s, force) {
   $("selected").textContent = s.selected.length
     ? "Selected: " + s.selected.map(words).join(", then ")
     : (s.sim ? "Click an object in the camera view to point the laser at it." : "Nothing selected.");
+  // "Not the knife": perception named something the user did not point at
+  const nots = $("not-objects");
+  nots.innerHTML = "";
+  const selectionOpen = !s.accepted && !s.busy && !running;
+  for (const name of selectionOpen ? s.selected : []) {
+    const b = document.createElement("button");
+    b.type = "button";
+    b.className = "small not-object";
+    b.dataset.object = name;
+    b.textContent = `Not the ${words(name)}`;
+    b.addEventListener("click", () => notObject(name));
+    nots.appendChild(b);
+  }
+  nots.hidden = !nots.childElementCount;
   $("busy").textContent = s.busy ? s.busy[0].toUpperCase() + s.busy.slice(1) + "…"
     : (running ? "The arm is working…" : "");
 
@@ -208,6 +222,12 @@ async function answer(yes, how) {
   const s = await api("/api/answer", { yes, id });
   answering = false;
   if (s) render(s); else updateAnswers();
+}
+
+async function notObject(name) {
+  mark("not-object-sent", { object: name });
+  const s = await api("/api/not", { object: name });
+  if (s) render(s);
 }
 
 // --- keys and scanning --------------------------------------------------------------
