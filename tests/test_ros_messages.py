@@ -111,7 +111,8 @@ def test_every_node_input_is_a_graph_endpoint():
     assert {e.name for e in graph.inputs("reasoner")} == {
         "/intent/scene", "/intent/answer", "/intent/execution"}
     assert {e.name for e in graph.inputs("perception")} == {"/camera/image_raw",
-                                                           "/intent/status"}
+                                                           "/intent/status",
+                                                           "/intent/not_object"}
     assert {e.name for e in graph.inputs("executor")} == {"/intent/accepted"}
     assert {e.name for e in graph.inputs("sim_camera")} == {"/intent/point"}
     with pytest.raises(RosError, match=r"--domain-id 300: must be in 0..232"):

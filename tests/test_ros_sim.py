@@ -73,6 +73,8 @@ BAD_STRINGS = [
      '{"steps": [{"action": "grasp", "object": "unicorn", "part": "holdingPart"}]}',
      "'unicorn' is not on the table"),
     ("status_topic", "perception", "{}", "missing field 'state'"),
+    ("not_object_topic", "perception", "{}", "missing field 'object'"),
+    ("not_object_topic", "perception", '{"object": "unicorn"}', "unknown object 'unicorn'"),
 ]
 
 
@@ -153,6 +155,23 @@ def test_after_done_a_new_pointing_is_a_new_episode(sim):
     assert [o["name"] for o in scene["objects"]] == ["mug"]
     client.wait("proposal_topic", lambda m: m.get("group") == ["mug"] and m.get("rank") == 1,
                 after=t)
+
+
+def test_not_the_bottle_starts_the_attention_again_without_it(sim):
+    chain, client, _ = sim
+    node = chain.nodes["perception"]
+    t = client.publish("not_object_topic", {"object": "bottle"})
+    deadline = time.monotonic() + 20
+    while node.perceiver.refused != ("bottle",):
+        assert time.monotonic() < deadline, "the perception node never took the refusal"
+        time.sleep(0.05)
+    assert node.not_objects == ["bottle"] and not node.perceiver.attention
+    t = client.publish("point_topic", {"objects": ["mug"]})
+    _, scene = client.wait("scene_topic", after=t, timeout=120)
+    assert [o["name"] for o in scene["objects"]] == ["mug"]
+    # the episode's end forgets the refusal
+    node.on_status(type("Msg", (), {"data": json.dumps({"state": "done"})})())
+    assert node.not_objects == [] and node.perceiver.refused == ()
 
 
 def test_shutting_down_in_the_middle_of_a_motion_stops_it(sim):

@@ -50,6 +50,10 @@ TOPICS = (
     Endpoint("/intent/scene", "std_msgs/msg/String", "scene_topic", "events",
              ("perception", "other detector"), ("reasoner",),
              'SPEC §8 scene: {"objects": [{"name", "confidence", "parts": {part: c}}]}'),
+    Endpoint("/intent/not_object", "std_msgs/msg/String", "not_object_topic", "events",
+             ("user interface",), ("perception",),
+             '{"object": name}: not the object pointed at; the attention starts again '
+             'and never names it'),
     Endpoint("/intent/proposal", "std_msgs/msg/String", "proposal_topic", "latched",
              ("reasoner",), ("user interface",),
              '{"scene", "group", "rank", "of", "task", "rule", "steps", "interval", "mu", '
