@@ -221,6 +221,26 @@ class SceneRenderer:
         self._randomise(rng, jitter)
         return self._render()
 
+    def visible_fraction(self, name: str) -> float:
+        """How much of object ``name`` the camera sees as built: its pixels in the view over
+        its pixels with every other geom (the arm, the other objects, the table) hidden."""
+        model = self.world.model
+        geoms = self._object_geoms.get(name)
+        if not geoms:
+            from perception.errors import PerceptionError
+            raise PerceptionError(f"'{name}' is not an object of this world's label space")
+        index = self.labels.object_index(name)
+        self._restore()
+        seen = int((self._render()[1] == index).sum())
+        alone = np.zeros(model.ngeom, bool)
+        alone[geoms] = True
+        model.geom_rgba[~alone, 3] = 0.0          # alpha 0: not drawn, in segmentation too
+        try:
+            whole = int((self._render()[1] == index).sum())
+        finally:
+            model.geom_rgba[:] = self._rgba0
+        return seen / whole if whole else 0.0
+
     def render_as_built(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(RGB, object classes, part classes) with the world's own camera, light and colours."""
         self._restore()
@@ -341,6 +361,15 @@ def laser_frames(world, targets, seed: int = 0, frames_per_target: int = 8,
             raise PerceptionError(f"'{target}' is not visible from camera '{config.camera}'")
         aims.append(aim_point(mask))
     return _dwell_frames(clean, aims, frames_per_target, rng, config)
+
+
+def visible_fractions(world, names, labels: LabelSpace | None = None,
+                      config: SynthConfig = SynthConfig()) -> dict[str, float]:
+    """{name: the share of the object the world's camera sees} (:meth:`SceneRenderer.
+    visible_fraction`): what stands in front of it — the arm, another object — hides the rest."""
+    labels = labels or LabelSpace.from_world_assets()
+    with SceneRenderer(world, labels, config) as renderer:
+        return {name: renderer.visible_fraction(name) for name in names}
 
 
 def laser_frames_at(world, points, seed: int = 0, frames_per_target: int = 8,

@@ -122,3 +122,24 @@ def test_a_pointed_object_is_never_refused():
     assert calls == [(), (), ("toothbrush",)]
     assert shown == [("table",), ("toothbrush", "table"), ("knife", "table")]
     assert last.selected == ("knife", "table")
+
+
+def test_a_pointed_object_hidden_behind_the_arm_is_staged_again(reasoner):
+    # trial seed 6401 puts the cup behind the parked arm (a fifth of it shows): the user
+    # could not point at it, so the placements are drawn again before anything else
+    from intent.harness.e2e.trial import POINTABLE
+
+    seen = []
+
+    def perceive(world, targets, seed, attempt, refused=()):
+        seen.append(chain.visible_fractions(world, targets))
+        return chain.Perception({"objects": [{"name": "cup", "confidence": 0.9}]},
+                                [], [], {}, 0.0)
+    from robot.world import available_objects
+    catalogue = available_objects()
+    row = check_row(("cup",), "pass", reasoner.rulebase, catalogue, reasoner, "test")
+    context = Context(reasoner.rulebase, catalogue, Setting(trials=2, seed=6400,
+                                                            perception=perceive, execute=False))
+    kept, hidden = run_trial(row, 0, context), run_trial(row, 1, context)
+    assert kept["restaged"] == 0 and hidden["restaged"] == 1
+    assert all(share["cup"] >= POINTABLE for share in seen)

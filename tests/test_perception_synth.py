@@ -120,3 +120,31 @@ def test_scenes_with_the_arm_label_it_background(labels):
     assert on_arm.any() and (objects[on_arm] == 0).all() and (parts[on_arm] == 0).all()
     assert {labels.object_index(o) for o in ("table", "mug")} <= set(np.unique(objects))
     assert all(v.rgb.shape == (64, 80, 3) for v in render_scenes([5], labels, with_arm))
+
+
+def test_the_visible_share_of_an_object_counts_what_hides_it(labels):
+    """The cup of this staging stands behind the parked arm: a fifth of it shows. Its whole
+    silhouette is re-derived from a world that holds the cup alone at the same pose."""
+    import math
+
+    from intent.harness import chain
+    from perception.synth import visible_fractions
+    from robot.world import build_world
+
+    world, _ = chain.build_world(["cup"], ["mug", "bowl"], 6401)
+    rgba = world.model.geom_rgba.copy()
+    config = SynthConfig()
+    share = visible_fractions(world, ["cup"], labels, config)["cup"]
+    assert (world.model.geom_rgba == rgba).all()               # the colours as built
+    with SceneRenderer(world, labels, config) as renderer:
+        seen = int((renderer.render_as_built()[1] == labels.object_index("cup")).sum())
+    pos, rot = world.object_pose("cup")
+    alone = build_world(("cup",), seed=0, arm=False,
+                        placements={"cup": (pos[0], pos[1], math.atan2(rot[1, 0], rot[0, 0]))})
+    with SceneRenderer(alone, labels, config) as renderer:
+        whole = int((renderer.render_as_built()[1] == labels.object_index("cup")).sum())
+    assert whole > 4 * seen > 0
+    assert share == pytest.approx(seen / whole, abs=0.02) and share < 0.5
+    # the same cup where nothing stands before it
+    free, _ = chain.build_world(["cup"], ["mug", "bowl"], 6400)
+    assert visible_fractions(free, ["cup"], labels, config)["cup"] > 0.99

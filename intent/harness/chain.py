@@ -56,6 +56,14 @@ def laser_frames(world, objects: Sequence[str], seed: int = 0,
                               frames_per_target=frames_per_target, attempt=attempt)
 
 
+def visible_fractions(world, objects: Sequence[str]) -> dict[str, float]:
+    """{object: the share of it the user's camera sees}: the rest is hidden behind the arm
+    or another object."""
+    from perception import synth
+
+    return synth.visible_fractions(world, list(objects))
+
+
 def new_perceiver(rulebase, weights=None, threads: int = 1, predictor=None,
                   refused: Sequence[str] = ()):
     """A fresh :class:`perception.pipeline.Perceiver` (an empty dwell history) over the

@@ -71,6 +71,7 @@ def totals(rows: list[dict], records: list[dict]) -> dict:
             "rows_at_least_0.9": sum(1 for r in ran if (r["success_rate"] or 0) >= 0.9),
             "proposals": _mean([r["proposals"] for r in records if r["accepted"] is not None]),
             "pointings": _mean([r["pointings"] for r in records]),
+            "restaged": sum(bool(r.get("restaged")) for r in records),
             "seconds_per_trial": timing}
 
 
@@ -82,7 +83,9 @@ def markdown(report: dict) -> str:
              f"{' --rows ' + report['rows_file'] if report.get('rows_file') else ''}: "
              f"{t['successes']} / {t['trials']} trials "
              f"({_pct(t['success_rate'])}), {t['rows_at_least_0.9']} of {t['rows_run']} rows "
-             f"≥ 0.90; {t['seconds_per_trial']['total_s']} s per trial.", "",
+             f"≥ 0.90; {t['seconds_per_trial']['total_s']} s per trial; "
+             f"{t.get('restaged', 0)} trials staged again (a pointed object more than half "
+             f"hidden from the user).", "",
              "| row | kind | success | where it broke | proposals | pointings | s |",
              "|---|---|---|---|---|---|---|"]
     for r in report["rows"]:

@@ -25,6 +25,11 @@ from intent.harness.e2e.distractors import DISTRACTORS, draw_distractors
 from intent.harness.e2e.rows import Row
 
 POINT_ATTEMPTS = 3     # pointings per target before the user gives up (as intent demo)
+# A user points only at what they see: a staging in which a pointed object is more than
+# half hidden from the user's eye (behind the parked arm, behind another object) is drawn
+# again, with the next placement seed, up to RESTAGINGS times.
+POINTABLE = 0.5
+RESTAGINGS = 5
 
 
 @dataclass
@@ -113,21 +118,34 @@ def stage_table(row: Row, seed: int, context: Context) -> dict:
             "liquid": chain.liquid_for(context.rulebase, expected["steps"])}
 
 
+def placement_seed(seed: int, restaging: int) -> int:
+    """The seed of the trial's ``restaging``-th draw of placements (0: the trial's own);
+    never another trial's seed."""
+    return int(seed) + 1_000_000 * int(restaging)
+
+
 def _build(row: Row, table: dict, seed: int):
-    """(world, liquids, others): a distractor that finds no free place is left off (the
-    trial's ``others`` lists what stood on the table)."""
+    """(world, liquids, others, restagings): placements drawn until every pointed object is
+    at least ``POINTABLE`` visible from the user's eye (at most ``RESTAGINGS`` times more);
+    a distractor that finds no free place is left off (the trial's ``others`` lists what
+    stood on the table)."""
     from robot.errors import RobotError
-    others = list(table["others"])
-    extra = (table["second"],) if table["second"] else ()
-    while True:
-        try:
-            world, liquids = chain.build_world(row.objects + extra, others, seed,
-                                               table["liquid"])
-            return world, liquids, others
-        except RobotError as exc:
-            if "no free place" not in str(exc) or not others:
-                raise
-            others.pop()
+    pointed = row.objects + ((table["second"],) if table["second"] else ())
+    for restaging in range(RESTAGINGS + 1):
+        others = list(table["others"])
+        while True:
+            try:
+                world, liquids = chain.build_world(pointed, others,
+                                                   placement_seed(seed, restaging),
+                                                   table["liquid"])
+                break
+            except RobotError as exc:
+                if "no free place" not in str(exc) or not others:
+                    raise
+                others.pop()
+        seen = chain.visible_fractions(world, pointed)
+        if all(share >= POINTABLE for share in seen.values()) or restaging == RESTAGINGS:
+            return world, liquids, others, restaging
 
 
 def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None] | None = None
@@ -142,8 +160,8 @@ def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None]
     started = time.perf_counter()
     record = {"trial": index, "seed": seed, "success": False, "stage": None, "reason": "",
               "others": [], "second": None, "selected": [], "pointings": 0,
-              "shown": [], "proposals": 0, "accepted": None, "request": None, "right_part": None,
-              "failed_step": None, "timing_s": {}}
+              "shown": [], "restaged": 0, "proposals": 0, "accepted": None, "request": None,
+              "right_part": None, "failed_step": None, "timing_s": {}}
     timing = record["timing_s"]
 
     def done(stage: str | None, reason: str = "") -> dict:
@@ -159,7 +177,7 @@ def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None]
         record["second"] = table["second"]
         t = time.perf_counter()
         try:
-            world, liquids, others = _build(row, table, seed)
+            world, liquids, others, record["restaged"] = _build(row, table, seed)
         except RobotError as exc:
             return done(S.STAGING, str(exc))
         record["others"] = list(others)
