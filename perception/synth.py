@@ -221,25 +221,31 @@ class SceneRenderer:
         self._randomise(rng, jitter)
         return self._render()
 
-    def visible_fraction(self, name: str) -> float:
-        """How much of object ``name`` the camera sees as built: its pixels in the view over
-        its pixels with every other geom (the arm, the other objects, the table) hidden."""
+    def visible_fractions(self, names) -> dict[str, float]:
+        """{name: how much of the object the camera sees as built}: its pixels in the view over
+        its pixels with every other geom (the arm, the other objects, the table) hidden. The
+        label maps only (no colour render); the view as built once for all ``names``."""
+        from perception.errors import PerceptionError
+
         model = self.world.model
-        geoms = self._object_geoms.get(name)
-        if not geoms:
-            from perception.errors import PerceptionError
-            raise PerceptionError(f"'{name}' is not an object of this world's label space")
-        index = self.labels.object_index(name)
+        for name in names:
+            if not self._object_geoms.get(name):
+                raise PerceptionError(f"'{name}' is not an object of this world's label space")
         self._restore()
-        seen = int((self._render()[1] == index).sum())
-        alone = np.zeros(model.ngeom, bool)
-        alone[geoms] = True
-        model.geom_rgba[~alone, 3] = 0.0          # alpha 0: not drawn, in segmentation too
+        built = self._render(colour=False)[1]
+        out = {}
         try:
-            whole = int((self._render()[1] == index).sum())
+            for name in names:
+                index = self.labels.object_index(name)
+                alone = np.zeros(model.ngeom, bool)
+                alone[self._object_geoms[name]] = True
+                model.geom_rgba[~alone, 3] = 0.0      # alpha 0: not drawn, in segmentation too
+                whole = int((self._render(colour=False)[1] == index).sum())
+                model.geom_rgba[:] = self._rgba0
+                out[name] = int((built == index).sum()) / whole if whole else 0.0
         finally:
             model.geom_rgba[:] = self._rgba0
-        return seen / whole if whole else 0.0
+        return out
 
     def render_as_built(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(RGB, object classes, part classes) with the world's own camera, light and colours."""
@@ -257,12 +263,15 @@ class SceneRenderer:
         model.vis.headlight.specular[:] = self._specular0
         model.geom_rgba[:] = self._rgba0
 
-    def _render(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _render(self, colour: bool = True) -> tuple[np.ndarray | None, np.ndarray, np.ndarray]:
+        """(RGB or None without ``colour``, object classes, part classes) of the view now."""
         import mujoco
 
         r = self._renderer
-        r.update_scene(self.world.data, self.config.camera)
-        rgb = r.render().copy()
+        rgb = None
+        if colour:
+            r.update_scene(self.world.data, self.config.camera)
+            rgb = r.render().copy()
         r.enable_segmentation_rendering()
         try:
             r.update_scene(self.world.data, self.config.camera)
@@ -366,10 +375,10 @@ def laser_frames(world, targets, seed: int = 0, frames_per_target: int = 8,
 def visible_fractions(world, names, labels: LabelSpace | None = None,
                       config: SynthConfig = SynthConfig()) -> dict[str, float]:
     """{name: the share of the object the world's camera sees} (:meth:`SceneRenderer.
-    visible_fraction`): what stands in front of it — the arm, another object — hides the rest."""
+    visible_fractions`): what stands in front of it — the arm, another object — hides the rest."""
     labels = labels or LabelSpace.from_world_assets()
     with SceneRenderer(world, labels, config) as renderer:
-        return {name: renderer.visible_fraction(name) for name in names}
+        return renderer.visible_fractions(list(names))
 
 
 def laser_frames_at(world, points, seed: int = 0, frames_per_target: int = 8,

@@ -165,6 +165,14 @@ def _fields(data: dict, allowed: tuple[str, ...]) -> None:
         raise Refused(422, f"unknown field {unknown[0]!r} (fields: {', '.join(allowed)})")
 
 
+def _only(data: dict, key: str, missing: str):
+    """The value of a body whose one field is ``key`` (422 ``missing`` without it)."""
+    _fields(data, (key,))
+    if key not in data:
+        raise Refused(422, missing)
+    return data[key]
+
+
 def _number(data: dict, key: str) -> float:
     value = data.get(key)
     if isinstance(value, bool) or not isinstance(value, (int, float)) \
@@ -214,18 +222,13 @@ def build_app(controller: Controller, token: str | None = None,
         return JSONResponse(await run_in_threadpool(controller.answer, data["yes"], pid))
 
     async def post_not(request: Request):
-        data = await _json_body(request)
-        _fields(data, ("object",))
-        if "object" not in data:
-            raise Refused(422, "give the 'object' that was not the one pointed at")
-        return JSONResponse(await run_in_threadpool(controller.not_object, data["object"]))
+        name = _only(await _json_body(request), "object",
+                     "give the 'object' that was not the one pointed at")
+        return JSONResponse(await run_in_threadpool(controller.not_object, name))
 
     async def post_user(request: Request):
-        data = await _json_body(request)
-        _fields(data, ("name",))
-        if "name" not in data:
-            raise Refused(422, "give the user's 'name'")
-        return JSONResponse(await run_in_threadpool(controller.choose_user, data["name"]))
+        name = _only(await _json_body(request), "name", "give the user's 'name'")
+        return JSONResponse(await run_in_threadpool(controller.choose_user, name))
 
     async def post_reset(request: Request):
         data = await _json_body(request)
