@@ -6,7 +6,8 @@ footprint about the target's axis), and ≥ ``POUR_FRACTION`` of its drops
 (:mod:`robot.liquid`) end inside the target's cavity; without drops, the tilt over the
 mouth is all that is checked and the reason says so.
 
-The way: carried upright to beside the target, clear of its top; tilted open-loop until
+The way: carried upright to beside the target, clear of its top (or, for a target at the
+edge of the reach, nearer to or above it, clear of its rim); tilted open-loop until
 just before liquid would leave; from there servoed on the container's measured pose (a
 friction grip lets it turn in the hand), held until the drops have run out, tilted back
 halfway about the lip; all of it with the noslip post-solver on (``World.firm_grip``).
@@ -34,6 +35,7 @@ POUR_TILTS_OPEN = tuple(math.radians(a) for a in (108, 102))
 # on its low wall lets go past 105° (3 of 5 bowl pours of the end-to-end tables at 108°)
 POUR_TILTS_SHALLOW = tuple(math.radians(a) for a in (100, 97))
 POUR_FRACTION = 0.6
+POUR_SETBACKS = (1.0, 0.5, 0.0)   # of the two radii + 5 cm the pour starts set back by
 POUR_HEIGHT = 0.09                # m from the mouth down to the target's rim
 POUR_HOLD = 4.0                   # s at most at full tilt, until the drops have run out
 POUR_HAND_REACH = 0.12            # m from the TCP: the hand's geoms (fingers, palm)
@@ -143,8 +145,12 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         tilts = POUR_TILTS_SHALLOW
     else:
         tilts = POUR_TILTS_OPEN
-    attempts = [(top, o, lift) for top in tilts for o in options
+    # Set back beside the target first; then, high enough to clear its rim, from nearer
+    # (a target at the edge of the reach leaves no room for a start beside it).
+    attempts = [(top, o, lift, 1.0) for top in tilts for o in options
                 for lift in dict.fromkeys(lifts)]
+    attempts += [(top, o, lifts[0], setback) for setback in POUR_SETBACKS[1:]
+                 for top in tilts for o in options]
     # The held object and the hand (robot geoms near the TCP) at full tilt must clear
     # the target's top: what hangs below the lip (a mug's handle when it cannot tip
     # away from it) raises the pour.
@@ -154,7 +160,7 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     carried = tu.points(list(tu.world.body_geoms(obj)) + hand)
     target_top = float(tu.points(tu.world.body_geoms(tobj))[:, 2].max())
     base_goal = goal
-    for top, option, lift in attempts:
+    for top, option, lift, setback in attempts:
         turn = option[0]
         d = heading(option)
         axis = np.cross([0.0, 0.0, 1.0], d)
@@ -164,8 +170,9 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         full = rotation(axis, top) @ turn
         lowest = float(np.min((base_goal + (carried - lip) @ full.T)[:, 2]))
         goal = base_goal + [0, 0, max(0.0, target_top + POUR_CLEAR - lowest)]
-        # Start beside the target, upright, lip set back by the two containers' radii.
-        back = t_cav.radius + s_cav.radius + 0.05
+        # Start upright beside the target, the lip set back by the two containers' radii
+        # and 5 cm (or a share of that, from above the target's rim).
+        back = setback * (t_cav.radius + s_cav.radius + 0.05)
         start = goal - back * d + [0, 0, lift]
         poses = [("above the target", *tcp_for(tu.arm, lip, start, turn))]
         angles = np.linspace(0, top, 10)[1:]
@@ -178,11 +185,11 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         if not plan.ok:
             reason = reason or plan.reason
             continue
-        chosen = (d, axis, list(plan.joints), top, angles, poses, goal)
+        chosen = (d, axis, list(plan.joints), top, angles, poses, goal, setback)
         break
     if chosen is None:
         return Result("pourWith", False, reason)
-    d, axis, plan, top, angles, poses, goal = chosen
+    d, axis, plan, top, angles, poses, goal, setback = chosen
     start_pose = poses[0]
     max_tilt = [0.0]
     over = [False]
@@ -228,7 +235,8 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         tu.arm.step_hooks.remove(watch)
     tu.arm.wait(0.5)
     held = tu.arm.fingers_touching(tu.world.part_geoms(*tu.prim.held)) >= 2
-    details = {"max_tilt_deg": math.degrees(max_tilt[0]), "mouth_over_target": over[0]}
+    details = {"max_tilt_deg": math.degrees(max_tilt[0]), "mouth_over_target": over[0],
+               "setback": setback}
     what = (f"tilted {math.degrees(max_tilt[0]):.0f} deg (pouring angle "
             f"{math.degrees(POUR_ANGLE):.0f}), mouth {'over' if over[0] else 'not over'} "
             f"{tpart}({tobj})")

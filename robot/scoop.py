@@ -3,7 +3,8 @@ target with no cavity (the table by default) slide it along the surface.
 
 The check (SPEC §10): the scooping part goes below the container's rim, inside its cavity,
 moves ≥ ``SCOOP_PASS`` through it, and comes out with ≥ 1 drop when the container had drops;
-on a surface with no cavity it slides ≥ ``SCOOP_PASS`` along it touching.
+on a surface with no cavity it slides ≥ ``SCOOP_PASS`` along it touching. A pass that comes
+out empty is drawn again, up to ``SCOOP_PASSES`` in all; the last pass is the one judged.
 """
 from __future__ import annotations
 
@@ -37,6 +38,7 @@ SCOOP_ENTRY = 0.01                # m: it comes down the last this much on a 45�
 # handle rises clear of the near rim.
 SCOOP_CARRY = math.radians(35)
 SCOOP_RISE = 0.02                 # m it rises while turning up: the handle clears the near rim
+SCOOP_PASSES = 3                  # passes at most while each comes out with no drop
 
 
 def scoop_with(tu: ToolUse, obj: str, part: str, target) -> Result:
@@ -50,6 +52,24 @@ def scoop_with(tu: ToolUse, obj: str, part: str, target) -> Result:
     frame = L.cavity_frame(tu.world, target) if target is not None else "no cavity"
     if isinstance(frame, str):
         return _scoop_surface(tu, label, obj, part, target)
+    # A pass that went through the contents and came out empty is drawn again: the drops
+    # it pushed about lie elsewhere now, and the next pass heads for where they are.
+    for passes in range(1, SCOOP_PASSES + 1):
+        result = _scoop_pass(tu, label, obj, part, target, frame)
+        if not result.details.get("empty") or tu.prim.held is None:
+            break
+        frame = L.cavity_frame(tu.world, target)
+        if isinstance(frame, str):
+            break
+    if passes == 1:
+        return result
+    return Result(result.action, result.success, f"{result.reason} (pass {passes})",
+                  {**result.details, "passes": passes})
+
+
+def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
+    """One pass of the held scoop through the container's cavity and out (the module's
+    check); ``details["empty"]`` when it went through cleanly and brought no drop out."""
     cavity, t_pos, t_rot = frame
     u, _ = tool_frame(tu, obj, part)
     pts0 = tu.points(tu.world.part_geoms(obj, part))
@@ -189,6 +209,12 @@ def scoop_with(tu: ToolUse, obj: str, part: str, target) -> Result:
         details["carried"] = carried
         text += f", came out with {carried} drop(s)"
         ok = ok and carried >= 1
+        details["empty"] = carried == 0 and passed >= SCOOP_PASS and motion.ok \
+            and not motion.stopped_by_guard
+        if details["empty"]:        # turned level again, as it was held for this pass
+            pos, rot = tu.arm.tcp_pose()
+            tu.arm.move_to(pos, rotation(np.cross([0.0, 0.0, 1.0], d), -SCOOP_CARRY) @ rot,
+                           what="level again")
     if motion.stopped_by_guard:
         ok = False
         text += f"; the hand hit {tu.world.describe(tu.arm.touched() - held)}"

@@ -14,6 +14,7 @@ from robot import evaluate  # noqa: E402
 from robot import executor as E  # noqa: E402
 from robot import grasp as G  # noqa: E402
 from robot import liquid as L  # noqa: E402
+from robot import placement as PL  # noqa: E402
 from robot import pour as PO  # noqa: E402
 from robot import strokes as ST  # noqa: E402
 from robot import tool_use as T  # noqa: E402
@@ -329,11 +330,64 @@ def test_scoop_into_the_bowl_carries_drops_out():
     assert liquids["bowl"].inside(world, "bowl") <= 12 - lifted.sum()
 
 
+def test_an_empty_scoop_is_drawn_through_again():
+    # Seed 17: the first pass pushes the drops to the bowl's wall and comes out empty;
+    # the second, headed for where they lie now, brings one out.
+    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=17, liquid={"bowl": 12})
+    result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    assert result.success, result.reason
+    assert result.details["passes"] == 2 and result.reason.endswith("(pass 2)")
+    rim = world.object_pose("bowl")[0][2] + L.container_cavity(world, "bowl").rim
+    assert (liquids["bowl"].positions(world.data)[:, 2] > rim + 0.01).sum() >= 1
+
+
+def test_scoop_passes_stop_at_the_first_full_one_the_cap_or_a_lost_tool(monkeypatch):
+    from robot import scoop as SC
+    world, _, prims, use, _ = held(("scoop", "bowl"), "scoop", seed=0, liquid={"bowl": 12})
+    passes, holding = [], prims.held
+
+    def fake(empties, drop_at=None):
+        def one_pass(tu, label, obj, part, target, frame):
+            passes.append(frame)
+            if len(passes) == drop_at:
+                tu.prim.held = None
+            empty = len(passes) <= empties
+            return SC.Result("scoopWith", not empty, "pass", {"empty": empty})
+        return one_pass
+    bowl = ("bowl", "containingPart")
+    for empties, drop_at, want in ((1, None, 2), (99, None, SC.SCOOP_PASSES), (99, 1, 1)):
+        passes.clear()
+        monkeypatch.setattr(SC, "_scoop_pass", fake(empties, drop_at))
+        result = SC.scoop_with(use, "scoop", "scoopingPart", bowl)
+        assert len(passes) == want
+        assert result.success == (want > empties)
+        assert result.details.get("passes", 1) == want
+        prims.held = holding
+
+
 def test_pour_from_the_mug_into_the_bottle_mouth():
     world, _, _, use, liquids = held(("bottle", "mug"), "mug", seed=1, liquid={"mug": 12})
     result = run(use, "pourWith", "mug", "containingPart", ("bottle", "containingPart"))
     assert result.success, result.reason
     assert liquids["mug"].inside(world, "bottle") >= 8
+
+
+def test_pour_into_a_cup_at_the_far_corner_starts_nearer_to_it():
+    # Set back beside a cup at the far corner of the staging region, the bowl's pour would
+    # start out of the arm's reach (every heading); it starts nearer, clear of the cup's
+    # rim, and the drops land in the cup all the same.
+    (_, x_far), (y_near, _) = PL.TABLE_REGION
+    world, liquids = L.build_world(("bowl", "cup"), liquid={"bowl": 12}, seed=0,
+                                   placements={"cup": (x_far, y_near, 0.0),
+                                               "bowl": (0.38, 0.0, 0.0)})
+    arm = Arm(world, seed=0)
+    prims = Primitives(arm)
+    use = T.ToolUse(prims, liquids)
+    assert G.grasp(prims, "bowl", "containingPart").success
+    result = run(use, "pourWith", "bowl", "containingPart", ("cup", "containingPart"))
+    assert result.success, result.reason
+    assert result.details["setback"] < PO.POUR_SETBACKS[0]
+    assert liquids["bowl"].inside(world, "cup") >= PO.POUR_FRACTION * 12
 
 
 def test_insert_puts_the_bottle_tip_into_the_mug():
