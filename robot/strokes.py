@@ -22,7 +22,7 @@ import numpy as np
 from robot.contacts import touched_by, touching
 from robot.place import free_spots
 from robot.planning import plan_poses, rotation, tcp_for
-from robot.primitives import Result
+from robot.primitives import LOADED_TOLERANCE, Result
 from robot.tool_use import ToolUse
 
 CUT_STROKE = 0.05                 # m
@@ -134,9 +134,12 @@ def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point,
             reason = plan.reason
             continue
         moved = True
-        motion = tu.arm.move_joints(plan.joints[0])
+        # Carrying the tool: a held load leaves a residual joint error the guarded line
+        # down absorbs (robot.primitives.LOADED_TOLERANCE).
+        motion = tu.arm.move_joints(plan.joints[0], tolerance=LOADED_TOLERANCE)
         if motion.ok:
-            motion = tu.arm.move_line(above_pos, rot, speed=0.08, what="above the spot")
+            motion = tu.arm.move_line(above_pos, rot, speed=0.08, what="above the spot",
+                                      tolerance=LOADED_TOLERANCE)
         if not motion.ok:
             return Result(action, False, f"{label}: {motion.reason}"), None, moved
         motion = tu.arm.move_line(below_pos, rot, speed=0.04, what="down to the surface",
