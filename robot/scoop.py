@@ -9,6 +9,7 @@ out empty is drawn again, up to ``SCOOP_PASSES`` in all; the last pass is the on
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -63,8 +64,8 @@ def scoop_with(tu: ToolUse, obj: str, part: str, target) -> Result:
             break
     if passes == 1:
         return result
-    return Result(result.action, result.success, f"{result.reason} (pass {passes})",
-                  {**result.details, "passes": passes})
+    return replace(result, reason=f"{result.reason} (pass {passes})",
+                   details={**result.details, "passes": passes})
 
 
 def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
@@ -146,12 +147,12 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         poses.append(("lift out", poses[-1][1] + [0, 0, depth + 0.06], poses[-1][2]))
         plan = plan_poses(tu.arm, poses, label, held=tu.prim.held_geoms(), free=())
         if plan.ok:
-            chosen = (d, poses)
+            chosen = (d, tip_axis, poses)
             break
         reason = reason or plan.reason
     if chosen is None:
         return Result("scoopWith", False, reason)
-    d, poses = chosen
+    d, tip_axis, poses = chosen
     tool = list(tu.world.part_geoms(obj, part))
     held = frozenset(tu.world.body_geoms(obj))
     others = frozenset(range(tu.model.ngeom)) - held - tu.arm.robot_geoms
@@ -213,8 +214,7 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
             and not motion.stopped_by_guard
         if details["empty"]:        # turned level again, as it was held for this pass
             pos, rot = tu.arm.tcp_pose()
-            tu.arm.move_to(pos, rotation(np.cross([0.0, 0.0, 1.0], d), -SCOOP_CARRY) @ rot,
-                           what="level again")
+            tu.arm.move_to(pos, rotation(tip_axis, -SCOOP_CARRY) @ rot, what="level again")
     if motion.stopped_by_guard:
         ok = False
         text += f"; the hand hit {tu.world.describe(tu.arm.touched() - held)}"

@@ -30,11 +30,11 @@ def run(use, action, obj, part, target):
                                   else target)
 
 
-def tools(objects, seed, liquid=None):
+def tools(objects, seed, liquid=None, placements=None):
     if liquid:
-        world, liquids = L.build_world(objects, liquid=liquid, seed=seed)
+        world, liquids = L.build_world(objects, liquid=liquid, seed=seed, placements=placements)
     else:
-        world, liquids = W.build_world(objects, seed=seed), {}
+        world, liquids = W.build_world(objects, seed=seed, placements=placements), {}
     arm = Arm(world, seed=seed)
     prims = Primitives(arm)
     return world, arm, prims, T.ToolUse(prims, liquids), liquids
@@ -377,12 +377,9 @@ def test_pour_into_a_cup_at_the_far_corner_starts_nearer_to_it():
     # start out of the arm's reach (every heading); it starts nearer, clear of the cup's
     # rim, and the drops land in the cup all the same.
     (_, x_far), (y_near, _) = PL.TABLE_REGION
-    world, liquids = L.build_world(("bowl", "cup"), liquid={"bowl": 12}, seed=0,
-                                   placements={"cup": (x_far, y_near, 0.0),
-                                               "bowl": (0.38, 0.0, 0.0)})
-    arm = Arm(world, seed=0)
-    prims = Primitives(arm)
-    use = T.ToolUse(prims, liquids)
+    world, _, prims, use, liquids = tools(("bowl", "cup"), 0, liquid={"bowl": 12},
+                                          placements={"cup": (x_far, y_near, 0.0),
+                                                      "bowl": (0.38, 0.0, 0.0)})
     assert G.grasp(prims, "bowl", "containingPart").success
     result = run(use, "pourWith", "bowl", "containingPart", ("cup", "containingPart"))
     assert result.success, result.reason
