@@ -32,6 +32,13 @@ from perception.scene_builder import (InstanceRules, ObjectInstance, describe_in
 #: table and the chair (at most about 64 px long at 240×192) around a spot on it.
 WINDOW = (128, 160)
 
+#: The confidence of a functional part the ontology gives the object that no frame showed
+#: while others of its parts were seen: the ontology says the part is there, and the camera
+#: neither confirms nor refutes it (a mug's handle behind its body shows a few pixels or
+#: none), so as likely there as not. The reasoning then keeps the part's sequences (the mug
+#: poured from by its handle, not by its body) at a lower μ than those of a part in sight.
+UNSEEN_PART_CONFIDENCE = 0.5
+
 #: px: a spot that moved less than this since the last frame's instance was held still on
 #: it (the hand's wobble is about 1 px a frame; moving to another object is a jump of tens).
 SPOT_STILL = 6.0
@@ -63,15 +70,21 @@ class _Running:
             s, k = self.parts.get(p, (0.0, 0))
             self.parts[p] = (s + c, k + 1)
 
-    def to_dict(self, name: str, digits: int = 3) -> dict:
-        """The scene entry. An object none of whose functional parts was in sight in any
-        frame (a chair seen from behind, its seat hidden by the table) has no ``parts``:
-        not seeing a part is no evidence that the object lacks it, and SPEC §8 reads a
-        missing ``parts`` as the ontology's default parts. Once a part is seen, the parts
-        not seen count as absent (a mug whose handle is turned away)."""
+    def to_dict(self, name: str, unseen=(), unseen_confidence: float | None = None,
+                digits: int = 3) -> dict:
+        """The scene entry. Not seeing a part is no evidence that the object lacks it: an
+        object none of whose functional parts was in sight in any frame (a chair seen from
+        behind, its seat hidden by the table) has no ``parts``, which SPEC §8 reads as the
+        ontology's default parts; once some part is seen, each part of ``unseen`` (the
+        ontology's parts of the object) that no frame showed (a mug's handle turned away
+        behind its body) is listed at ``unseen_confidence``, or left out (the scene then
+        says the object lacks it) when that is None."""
         out = {"name": name, "confidence": round(self.conf / self.n, digits)}
         if self.parts:
-            out["parts"] = {p: round(s / k, digits) for p, (s, k) in self.parts.items()}
+            parts = {p: round(s / k, digits) for p, (s, k) in self.parts.items()}
+            if unseen_confidence is not None:
+                parts.update((p, unseen_confidence) for p in unseen if p not in parts)
+            out["parts"] = parts
         return out
 
 
@@ -196,7 +209,10 @@ class Perceiver:
     """Stateful frame-by-frame perception of what the user attends to (see module docstring).
 
     ``allowed_parts(object) -> parts`` (e.g. a rule base's ``default_parts``) restricts the
-    reported parts to those the ontology gives the object. ``class_vote=False`` names each
+    reported parts to those the ontology gives the object; of those, a part no frame showed
+    is reported at ``unseen_parts`` (:data:`UNSEEN_PART_CONFIDENCE`) once another part of
+    the object was seen, or left out for ``unseen_parts=None`` (the parts seen, as
+    :mod:`perception.staged_eval` scores them). ``class_vote=False`` names each
     frame's instance by its own evidence (no :class:`ClassVote` over frames).
     ``second_look``: True for the predictor's :class:`~perception.second_look.SecondLook`
     (the one trained with its weights, if any), False or None for none, or an object with
@@ -214,7 +230,8 @@ class Perceiver:
                  dwell_frames: int = DWELL_FRAMES, tolerance: int = DWELL_TOLERANCE,
                  allowed_parts=None, rules: InstanceRules = InstanceRules(),
                  class_vote: bool = True, second_look=True, look_weight: float = 1.0,
-                 window: tuple[int, int] | None = WINDOW, refused=()):
+                 window: tuple[int, int] | None = WINDOW, refused=(),
+                 unseen_parts: float | None = UNSEEN_PART_CONFIDENCE):
         self.predictor = predictor
         self.refused = tuple(refused)
         self._ruled_out = [predictor.labels.object_index(name) for name in self.refused]
@@ -223,6 +240,7 @@ class Perceiver:
         self.detector = detector
         self.dwell = DwellSelector(dwell_frames, tolerance)
         self.allowed_parts = allowed_parts
+        self.unseen_parts = unseen_parts
         self.rules = rules
         self._seen: dict[str, _Running] = {}
         self.track = SpotTrack(detector.track_frames)   # the tracking hint (laser module)
@@ -291,7 +309,11 @@ class Perceiver:
 
     def scene(self) -> dict:
         """SPEC §8 scene JSON: the selected objects in attention order."""
-        return {"objects": [self._seen[name].to_dict(name) for name in self.dwell.attention]}
+        return {"objects": [self._entry(name) for name in self.dwell.attention]}
+
+    def _entry(self, name: str) -> dict:
+        unseen = () if self.allowed_parts is None else self.allowed_parts(name)
+        return self._seen[name].to_dict(name, unseen, self.unseen_parts)
 
 
 def perceive_frames(frames, predictor, **kwargs) -> dict:

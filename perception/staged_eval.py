@@ -15,7 +15,10 @@ per object) and the frames go through :class:`perception.pipeline.Perceiver`. Fi
 * ``parts_exact`` — over the pointed objects selected at their right position: the share
   whose reported parts are exactly the object's functional parts that are visible (at least
   ``min_part_px`` true pixels of a frame ``REFERENCE_HEIGHT`` high) and that the ontology
-  gives it (``allowed_parts``): the robot grasps and uses the part the scene reports;
+  gives it (``allowed_parts``): the robot grasps and uses the part the scene reports. The
+  perceiver scores what it saw: it lists no part it did not see (``unseen_parts=None``;
+  the product's scenes add them at a prior confidence, :class:`perception.pipeline.
+  Perceiver`);
 * ``failures`` — per row, what the scene said instead: ``X→Y`` (X pointed, Y selected in
   its place; ``none``: nothing), ``X parts P`` (X right, its parts P not the visible ones),
   ``hidden`` (a pointed object out of the camera's view: no perceiver could see it);
@@ -73,7 +76,8 @@ def run_trial(predictor, staging: Staging, world, synth=None, allowed_parts=None
     catalogue = available_objects()
     expected = [visible_parts(name, truth_obj, truth_part, labels, catalogue[name].parts,
                               allowed_parts, synth.scaled_px(min_part_px)) for name in pointed]
-    perceiver = Perceiver(predictor, allowed_parts=allowed_parts, **(perceiver_kwargs or {}))
+    perceiver = Perceiver(predictor, allowed_parts=allowed_parts,
+                          **{"unseen_parts": None, **(perceiver_kwargs or {})})
     t0 = time.perf_counter()
     for frame in frames:
         perceiver.observe(frame)

@@ -117,6 +117,36 @@ def test_an_object_none_of_whose_parts_is_in_sight_has_no_parts_in_the_scene():
     assert cup["name"] == "cupX" and set(cup["parts"]) == {"handleP", "bodyQ"}
 
 
+def test_a_part_the_ontology_gives_that_no_frame_showed_is_reported_at_the_prior():
+    # cupX's handle pixels turned to its body (the handle behind the cup): seen without it.
+    # The ontology gives cupX a handle, so the scene lists it at UNSEEN_PART_CONFIDENCE;
+    # tipR is no part of cupX there, so it is not added; toolY, all of whose parts were
+    # seen, is as it was. unseen_parts=None lists what was seen only.
+    from perception.pipeline import UNSEEN_PART_CONFIDENCE
+
+    predictor = FakePredictor()
+    obj, part = label_maps()
+    part[20:70, 40:50] = 2
+    predictor.prediction = Prediction(soft(obj, 3, 0.9), soft(part, 4, 0.7))
+    ontology = {"cupX": ("handleP", "bodyQ"), "toolY": ("handleP", "tipR")}
+    scenes = {}
+    for unseen in (UNSEEN_PART_CONFIDENCE, None):
+        perceiver = Perceiver(predictor, dwell_frames=4, tolerance=1,
+                              allowed_parts=ontology.__getitem__, unseen_parts=unseen)
+        for frame in frames_pointing([((25, 45), 8), (None, 3), ((100, 45), 8)],
+                                     np.random.default_rng(0)):
+            perceiver.observe(frame)
+        scenes[unseen] = perceiver.scene()["objects"]
+    cup, tool = scenes[UNSEEN_PART_CONFIDENCE]
+    assert 0.0 < UNSEEN_PART_CONFIDENCE < 1.0
+    assert cup["parts"] == {"bodyQ": pytest.approx(0.7, abs=1e-3),
+                            "handleP": UNSEEN_PART_CONFIDENCE}
+    assert set(tool["parts"]) == {"handleP", "tipR"}
+    assert tool["parts"]["handleP"] == pytest.approx(0.7, abs=1e-3)
+    seen_cup, seen_tool = scenes[None]
+    assert set(seen_cup["parts"]) == {"bodyQ"} and seen_tool == tool
+
+
 def test_perceiver_without_spot_or_on_background_selects_nothing():
     rng = np.random.default_rng(1)
     perceiver = Perceiver(FakePredictor(), dwell_frames=3)
