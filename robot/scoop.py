@@ -5,6 +5,9 @@ The check (SPEC §10): the scooping part goes below the container's rim, inside 
 moves ≥ ``SCOOP_PASS`` through it, and comes out with ≥ 1 drop when the container had drops;
 on a surface with no cavity it slides ≥ ``SCOOP_PASS`` along it touching. A pass that comes
 out empty is drawn again, up to ``SCOOP_PASSES`` in all; the last pass is the one judged.
+A pass heads for the contents, else for the next of eight headings 45° apart whose poses
+plan, and also for the next when no straight line goes down into the container from where
+the arm came above it.
 """
 from __future__ import annotations
 
@@ -14,6 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from robot import liquid as L
+from robot.control import Motion
 from robot.planning import plan_poses, rotation, tcp_for
 from robot.primitives import Result
 from robot.strokes import CUT_TILT, strokes, to_surface, tool_frame
@@ -108,8 +112,17 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         if np.linalg.norm(towards) > 0.005:
             radial = math.atan2(towards[1], towards[0])
     heading_now = math.atan2(u[1], u[0])
-    reason, chosen = None, None
-    for k in (0, 1, -1, 2, -2, 3, -3, 4):
+    tcp0 = tu.arm.tcp_pose()                 # where the hand held the part at c0
+    planned = {"reason": None}
+
+    def plans():
+        """The headings whose poses plan, in order: (d, tip_axis, poses, high)."""
+        for k in (0, 1, -1, 2, -2, 3, -3, 4):
+            plan = heading_plan(k)
+            if plan is not None:
+                yield plan
+
+    def heading_plan(k):
         heading = radial + k * math.pi / 4
         turn = rotation([0, 0, 1.0], heading - heading_now)
         d = np.array([math.cos(heading), math.sin(heading), 0.0])
@@ -135,24 +148,22 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         edge_now = c0 + dip.T @ edge_rel
         edge_end = end + edge_rel
         poses = [("above the container",
-                  *tcp_for(tu.arm, c0, high + [0, 0, depth + SCOOP_ABOVE], dip)),
-                 ("scoop start", *tcp_for(tu.arm, c0, high, dip)),
-                 ("on the floor", *tcp_for(tu.arm, c0, low_pt, dip)),
-                 ("scoop end", *tcp_for(tu.arm, c0, end, dip))]
+                  *tcp_for(tu.arm, c0, high + [0, 0, depth + SCOOP_ABOVE], dip, tcp0)),
+                 ("scoop start", *tcp_for(tu.arm, c0, high, dip, tcp0)),
+                 ("on the floor", *tcp_for(tu.arm, c0, low_pt, dip, tcp0)),
+                 ("scoop end", *tcp_for(tu.arm, c0, end, dip, tcp0))]
         for f in (0.33, 0.67, 1.0):
             ang = SCOOP_DIP + f * (SCOOP_CARRY - SCOOP_DIP)
             poses.append((f"turn up {math.degrees(ang):.0f} deg",
                           *tcp_for(tu.arm, edge_now, edge_end + [0, 0, f * SCOOP_RISE],
-                                   rotation(tip_axis, ang) @ turn)))
+                                   rotation(tip_axis, ang) @ turn, tcp0)))
         poses.append(("lift out", poses[-1][1] + [0, 0, depth + 0.06], poses[-1][2]))
         plan = plan_poses(tu.arm, poses, label, held=tu.prim.held_geoms(), free=())
         if plan.ok:
-            chosen = (d, tip_axis, poses)
-            break
-        reason = reason or plan.reason
-    if chosen is None:
-        return Result("scoopWith", False, reason)
-    d, tip_axis, poses = chosen
+            return d, tip_axis, poses, high
+        planned["reason"] = planned["reason"] or plan.reason
+        return None
+
     tool = list(tu.world.part_geoms(obj, part))
     held = frozenset(tu.world.body_geoms(obj))
     others = frozenset(range(tu.model.ngeom)) - held - tu.arm.robot_geoms
@@ -171,16 +182,29 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
             track["last"] = None
     tu.arm.step_hooks.append(hook)
     try:
-        motion = tu.arm.move_to(poses[0][1], poses[0][2], what="above the container")
-        if motion.ok:
+        motion, tip_axis = None, None
+        for d, tip_axis, poses, high in plans():
+            motion = tu.arm.move_to(poses[0][1], poses[0][2], what="above the container")
+            if not motion.ok:
+                break
             # The dip may have turned the scoop in the grip: the rest of the path is
             # shifted by where its part's middle is now against where it was meant to be.
             miss = (high + [0, 0, depth + SCOOP_ABOVE]) - \
                 tu.points(tu.world.part_geoms(obj, part)).mean(axis=0)
             poses = poses[:1] + [(n, p + miss, r) for n, p, r in poses[1:]]
+            if tu.arm.plan_line(poses[1][1], poses[1][2]) is None:
+                # No straight line down from the branch the arm came above the container
+                # on: nothing has gone into it yet, so the next heading is tried.
+                x, y, z = poses[1][1]
+                motion = Motion(False, f"into the container unreachable in a straight line: "
+                                       f"({x:.3f}, {y:.3f}, {z:.3f})")
+                continue
             motion = tu.arm.move_line(poses[1][1], poses[1][2], speed=0.05,
                                       what="into the container",
                                       guard=lambda: tu.arm.hand_touches(others))
+            break
+        if motion is None:
+            return Result("scoopWith", False, planned["reason"])
         if motion.ok and not motion.stopped_by_guard:
             motion = tu.arm.move_line(poses[2][1], poses[2][2], speed=0.02,
                                       what="onto the floor")

@@ -330,6 +330,50 @@ def test_scoop_into_the_bowl_carries_drops_out():
     assert liquids["bowl"].inside(world, "bowl") <= 12 - lifted.sum()
 
 
+def no_line_down(arm, monkeypatch, failing):
+    """Make the scoop's check of the straight line down into the container (the arm's only
+    ``plan_line`` call from where it stands) fail on the calls numbered in ``failing``;
+    return the TCP rotations the arm was sent above the container at."""
+    plan_line, move_to, calls, aboves = arm.plan_line, arm.move_to, [], []
+
+    def line(pos, rot=None, start_q=None):
+        if start_q is None:
+            calls.append(pos)
+            if len(calls) in failing:
+                return None
+        return plan_line(pos, rot, start_q)
+
+    def recorded(pos, rot=None, guard=None, what="target"):
+        if what == "above the container":
+            aboves.append(np.array(rot, float))
+        return move_to(pos, rot, guard, what)
+    monkeypatch.setattr(arm, "plan_line", line)
+    monkeypatch.setattr(arm, "move_to", recorded)
+    return aboves
+
+
+def test_a_scoop_with_no_straight_line_down_comes_above_the_bowl_on_the_next_heading(
+        monkeypatch):
+    # Seed 2's pass (the test above) with its first line down unreachable: nothing has
+    # entered the bowl, so the next heading (turned 45° about the vertical) is taken.
+    world, arm, _, use, _ = held(("scoop", "bowl"), "scoop", seed=2, liquid={"bowl": 12})
+    aboves = no_line_down(arm, monkeypatch, failing={1})
+    result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    turned = math.degrees(math.acos(np.clip((np.trace(aboves[1] @ aboves[0].T) - 1) / 2, -1, 1)))
+    assert len(aboves) == 2 and turned == pytest.approx(45, abs=1)
+    assert result.details["passed_m"] >= 0.03, result.reason
+    assert "straight line" not in result.reason
+
+
+def test_a_scoop_with_no_straight_line_down_on_any_heading_says_so(monkeypatch):
+    world, arm, _, use, _ = held(("scoop", "bowl"), "scoop", seed=2, liquid={"bowl": 12})
+    aboves = no_line_down(arm, monkeypatch, failing=range(1, 99))
+    result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    assert not result.success and len(aboves) >= 2
+    assert result.details["passed_m"] == 0.0
+    assert "into the container unreachable in a straight line" in result.reason
+
+
 def test_an_empty_scoop_is_drawn_through_again():
     # Seed 17: the first pass pushes the drops to the bowl's wall and comes out empty;
     # the second, headed for where they lie now, brings one out.
