@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from perception.errors import PerceptionError
 from perception.frames import as_rgb_uint8
 from perception.laser import (DWELL_FRAMES, DWELL_TOLERANCE, DwellSelector, LaserReading,
                              SpotDetector, SpotTrack)
@@ -70,12 +71,12 @@ class _Running:
             s, k = self.parts.get(p, (0.0, 0))
             self.parts[p] = (s + c, k + 1)
 
-    def to_dict(self, name: str, unseen=(), unseen_confidence: float | None = None,
+    def to_dict(self, name: str, ontology_parts=(), unseen_confidence: float | None = None,
                 digits: int = 3) -> dict:
         """The scene entry. Not seeing a part is no evidence that the object lacks it: an
         object none of whose functional parts was in sight in any frame (a chair seen from
         behind, its seat hidden by the table) has no ``parts``, which SPEC §8 reads as the
-        ontology's default parts; once some part is seen, each part of ``unseen`` (the
+        ontology's default parts; once some part is seen, each of ``ontology_parts`` (the
         ontology's parts of the object) that no frame showed (a mug's handle turned away
         behind its body) is listed at ``unseen_confidence``, or left out (the scene then
         says the object lacks it) when that is None."""
@@ -83,7 +84,7 @@ class _Running:
         if self.parts:
             parts = {p: round(s / k, digits) for p, (s, k) in self.parts.items()}
             if unseen_confidence is not None:
-                parts.update((p, unseen_confidence) for p in unseen if p not in parts)
+                parts.update((p, unseen_confidence) for p in ontology_parts if p not in parts)
             out["parts"] = parts
         return out
 
@@ -240,6 +241,9 @@ class Perceiver:
         self.detector = detector
         self.dwell = DwellSelector(dwell_frames, tolerance)
         self.allowed_parts = allowed_parts
+        if unseen_parts is not None and not 0.0 <= unseen_parts <= 1.0:
+            raise PerceptionError(f"unseen_parts: a confidence in [0, 1] or None, "
+                                  f"got {unseen_parts!r}")
         self.unseen_parts = unseen_parts
         self.rules = rules
         self._seen: dict[str, _Running] = {}
@@ -312,8 +316,8 @@ class Perceiver:
         return {"objects": [self._entry(name) for name in self.dwell.attention]}
 
     def _entry(self, name: str) -> dict:
-        unseen = () if self.allowed_parts is None else self.allowed_parts(name)
-        return self._seen[name].to_dict(name, unseen, self.unseen_parts)
+        ontology_parts = () if self.allowed_parts is None else self.allowed_parts(name)
+        return self._seen[name].to_dict(name, ontology_parts, self.unseen_parts)
 
 
 def perceive_frames(frames, predictor, **kwargs) -> dict:

@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 
+from perception.errors import PerceptionError
 from perception.labels import LabelSpace
 from perception.pipeline import Perceiver
 from perception.predictor import Prediction
@@ -145,6 +146,8 @@ def test_a_part_the_ontology_gives_that_no_frame_showed_is_reported_at_the_prior
     assert tool["parts"]["handleP"] == pytest.approx(0.7, abs=1e-3)
     seen_cup, seen_tool = scenes[None]
     assert set(seen_cup["parts"]) == {"bodyQ"} and seen_tool == tool
+    with pytest.raises(PerceptionError, match="unseen_parts: a confidence in"):
+        Perceiver(predictor, unseen_parts=1.5)
 
 
 def test_perceiver_without_spot_or_on_background_selects_nothing():
