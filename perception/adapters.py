@@ -12,7 +12,10 @@ reasoning through :func:`scene_from_detections`:
 * each part detection belongs to the attended object whose region it overlaps most (mask
   pixels, else box area); a part's confidence is the highest score among its detections;
 * if ``allowed_parts(object)`` is given (e.g. a rule base's ``default_parts``), parts the
-  ontology does not give the object are dropped.
+  ontology does not give the object are dropped, and as in the project's own perceiver
+  (:func:`perception.scene_builder.scene_object`) an object with no part detection has no
+  ``parts`` (the ontology's default parts), and one with some lists the ontology's other
+  parts at ``unseen_parts`` (None: leaves them out).
 
 Malformed detections raise :class:`~perception.errors.PerceptionError` naming the detection and
 field; names the rule base does not know are left for :mod:`intent.scene` to reject.
@@ -24,6 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from perception.errors import PerceptionError
+from perception.scene_builder import (UNSEEN_PART_CONFIDENCE, check_unseen_confidence,
+                                      scene_object)
 
 
 @dataclass(frozen=True)
@@ -86,8 +91,10 @@ class Detection:
         return max(0.0, min(ax1, bx1) - max(ax0, bx0)) * max(0.0, min(ay1, by1) - max(ay0, by0))
 
 
-def scene_from_detections(detections, points, allowed_parts=None, digits: int = 3) -> dict:
+def scene_from_detections(detections, points, allowed_parts=None, digits: int = 3,
+                          unseen_parts: float | None = UNSEEN_PART_CONFIDENCE) -> dict:
     """SPEC §8 scene JSON from detections and laser points (x, y) in attention order."""
+    unseen_parts = check_unseen_confidence(unseen_parts)
     dets = []
     for i, d in enumerate(detections):
         det = d if isinstance(d, Detection) else Detection.from_dict(d, f"detection {i}")
@@ -116,7 +123,7 @@ def scene_from_detections(detections, points, allowed_parts=None, digits: int = 
         k = int(np.argmax(overlaps))
         part_conf[k][p.label] = max(part_conf[k].get(p.label, 0.0), float(p.score))
     for a, pc in zip(attended, part_conf):
-        allowed = None if allowed_parts is None else set(allowed_parts(a.label))
-        kept = {n: round(c, digits) for n, c in pc.items() if allowed is None or n in allowed}
-        out.append({"name": a.label, "confidence": round(float(a.score), digits), "parts": kept})
+        ontology = () if allowed_parts is None else tuple(allowed_parts(a.label))
+        kept = {n: c for n, c in pc.items() if allowed_parts is None or n in ontology}
+        out.append(scene_object(a.label, a.score, kept, ontology, unseen_parts, digits))
     return {"objects": out}

@@ -20,25 +20,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from perception.errors import PerceptionError
 from perception.frames import as_rgb_uint8
 from perception.laser import (DWELL_FRAMES, DWELL_TOLERANCE, DwellSelector, LaserReading,
                              SpotDetector, SpotTrack)
-from perception.scene_builder import (InstanceRules, ObjectInstance, describe_instance,
-                                      instance_region)
+from perception.scene_builder import (UNSEEN_PART_CONFIDENCE, InstanceRules, ObjectInstance,
+                                      describe_instance, instance_region, scene_object,
+                                      check_unseen_confidence)
 
 
 #: px (h, w): the network runs on this window about the spot, at the frame's own resolution,
 #: not on the whole frame. It is the size of the training crops and holds any object but the
 #: table and the chair (at most about 64 px long at 240×192) around a spot on it.
 WINDOW = (128, 160)
-
-#: The confidence of a functional part the ontology gives the object that no frame showed
-#: while others of its parts were seen: the ontology says the part is there, and the camera
-#: neither confirms nor refutes it (a mug's handle behind its body shows a few pixels or
-#: none), so as likely there as not. The reasoning then keeps the part's sequences (the mug
-#: poured from by its handle, not by its body) at a lower μ than those of a part in sight.
-UNSEEN_PART_CONFIDENCE = 0.5
 
 #: px: a spot that moved less than this since the last frame's instance was held still on
 #: it (the hand's wobble is about 1 px a frame; moving to another object is a jump of tens).
@@ -73,20 +66,10 @@ class _Running:
 
     def to_dict(self, name: str, ontology_parts=(), unseen_confidence: float | None = None,
                 digits: int = 3) -> dict:
-        """The scene entry. Not seeing a part is no evidence that the object lacks it: an
-        object none of whose functional parts was in sight in any frame (a chair seen from
-        behind, its seat hidden by the table) has no ``parts``, which SPEC §8 reads as the
-        ontology's default parts; once some part is seen, each of ``ontology_parts`` (the
-        ontology's parts of the object) that no frame showed (a mug's handle turned away
-        behind its body) is listed at ``unseen_confidence``, or left out (the scene then
-        says the object lacks it) when that is None."""
-        out = {"name": name, "confidence": round(self.conf / self.n, digits)}
-        if self.parts:
-            parts = {p: round(s / k, digits) for p, (s, k) in self.parts.items()}
-            if unseen_confidence is not None:
-                parts.update((p, unseen_confidence) for p in ontology_parts if p not in parts)
-            out["parts"] = parts
-        return out
+        """The scene entry (:func:`~perception.scene_builder.scene_object`) of the means."""
+        return scene_object(name, self.conf / self.n,
+                            {p: s / k for p, (s, k) in self.parts.items()},
+                            ontology_parts, unseen_confidence, digits)
 
 
 class ClassVote:
@@ -211,7 +194,8 @@ class Perceiver:
 
     ``allowed_parts(object) -> parts`` (e.g. a rule base's ``default_parts``) restricts the
     reported parts to those the ontology gives the object; of those, a part no frame showed
-    is reported at ``unseen_parts`` (:data:`UNSEEN_PART_CONFIDENCE`) once another part of
+    is reported at ``unseen_parts`` (:data:`~perception.scene_builder.
+    UNSEEN_PART_CONFIDENCE`) once another part of
     the object was seen, or left out for ``unseen_parts=None`` (the parts seen, as
     :mod:`perception.staged_eval` scores them). ``class_vote=False`` names each
     frame's instance by its own evidence (no :class:`ClassVote` over frames).
@@ -241,10 +225,7 @@ class Perceiver:
         self.detector = detector
         self.dwell = DwellSelector(dwell_frames, tolerance)
         self.allowed_parts = allowed_parts
-        if unseen_parts is not None and not 0.0 <= unseen_parts <= 1.0:
-            raise PerceptionError(f"unseen_parts: a confidence in [0, 1] or None, "
-                                  f"got {unseen_parts!r}")
-        self.unseen_parts = unseen_parts
+        self.unseen_parts = check_unseen_confidence(unseen_parts)
         self.rules = rules
         self._seen: dict[str, _Running] = {}
         self.track = SpotTrack(detector.track_frames)   # the tracking hint (laser module)

@@ -13,7 +13,10 @@ ontology's default parts of the object are given (``allowed_parts``), parts outs
 dropped: the rule base knows no affordance for them on that object.
 
 Scene JSON: ``{"objects": [{"name", "confidence", "parts": {part: confidence}}]}`` in
-attention order (the order the laser dwelled on the objects).
+attention order (the order the laser dwelled on the objects). Not seeing a part is no
+evidence that the object lacks it (:func:`scene_object`): an object none of whose parts was
+seen has no ``parts`` (SPEC §8: the ontology's default parts), and once some were seen, a
+part the ontology gives the object that was not is listed at ``UNSEEN_PART_CONFIDENCE``.
 """
 from __future__ import annotations
 
@@ -21,8 +24,41 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from perception.errors import PerceptionError
 from perception.labels import LabelSpace
 from perception.laser import object_at
+
+
+#: The confidence of a functional part the ontology gives the object that was not seen
+#: while others of its parts were: the ontology says the part is there and the camera has
+#: not confirmed it (a mug's handle behind its body shows a few pixels or none), so it goes
+#: in at even odds. The reasoning then keeps the part's sequences (the mug poured from by
+#: its handle, not by its body) at a lower μ than those of a part in sight.
+UNSEEN_PART_CONFIDENCE = 0.5
+
+
+def check_unseen_confidence(value: float | None, name: str = "unseen_parts") -> float | None:
+    """``value`` if it is None or a confidence in [0, 1]; else a one-line error naming it."""
+    if value is not None and not (isinstance(value, (int, float)) and 0.0 <= value <= 1.0):
+        raise PerceptionError(f"{name}: a confidence in [0, 1] or None, got {value!r}")
+    return value
+
+
+def scene_object(name: str, confidence: float, parts: dict, ontology_parts=(),
+                 unseen_confidence: float | None = UNSEEN_PART_CONFIDENCE,
+                 digits: int = 3) -> dict:
+    """One object of the scene JSON from the ``parts`` seen (part → confidence). None seen
+    (a chair seen from behind, its seat hidden by the table): no ``parts``, which SPEC §8
+    reads as the ontology's default parts. Some seen: each of ``ontology_parts`` (the
+    ontology's parts of the object) not seen is listed at ``unseen_confidence``, or left
+    out (the scene then says the object lacks it) when that is None."""
+    out = {"name": name, "confidence": round(float(confidence), digits)}
+    if parts:
+        listed = {p: round(float(c), digits) for p, c in parts.items()}
+        if unseen_confidence is not None:
+            listed.update((p, unseen_confidence) for p in ontology_parts if p not in listed)
+        out["parts"] = listed
+    return out
 
 
 @dataclass

@@ -41,6 +41,26 @@ def test_allowed_parts_filter():
     assert scene["objects"][0]["parts"] == {"partQ": 0.8}
 
 
+def test_parts_not_detected_are_the_ontologys_defaults_or_listed_at_the_prior():
+    # As the project's own perceiver: no part detected on objA leaves its parts to the
+    # ontology (no "parts"); partP detected on objB lists objB's other part, partQ, at the
+    # prior; unseen_parts=None lists what was detected only.
+    from perception.scene_builder import UNSEEN_PART_CONFIDENCE
+
+    dets = [Detection("objA", 0.9, (0, 0, 10, 10)),
+            Detection("objB", 0.7, (20, 0, 30, 10)),
+            Detection("partP", 0.8, (20, 0, 25, 5), kind="part")]
+    ontology = {"objA": ("partP",), "objB": ("partP", "partQ")}.__getitem__
+    a, b = scene_from_detections(dets, [(1, 1), (21, 1)], allowed_parts=ontology)["objects"]
+    assert a == {"name": "objA", "confidence": 0.9}
+    assert b["parts"] == {"partP": 0.8, "partQ": UNSEEN_PART_CONFIDENCE}
+    _, b = scene_from_detections(dets, [(1, 1), (21, 1)], allowed_parts=ontology,
+                                 unseen_parts=None)["objects"]
+    assert b["parts"] == {"partP": 0.8}
+    with pytest.raises(PerceptionError, match="unseen_parts: a confidence in"):
+        scene_from_detections(dets, [(1, 1)], unseen_parts=-0.1)
+
+
 @pytest.mark.parametrize("bad, fragment", [
     ({"score": 0.5, "box": [0, 0, 1, 1]}, "missing field 'label'"),
     ({"label": "a", "score": 1.5, "box": [0, 0, 1, 1]}, "'score'"),

@@ -123,7 +123,7 @@ def test_a_part_the_ontology_gives_that_no_frame_showed_is_reported_at_the_prior
     # The ontology gives cupX a handle, so the scene lists it at UNSEEN_PART_CONFIDENCE;
     # tipR is no part of cupX there, so it is not added; toolY, all of whose parts were
     # seen, is as it was. unseen_parts=None lists what was seen only.
-    from perception.pipeline import UNSEEN_PART_CONFIDENCE
+    from perception.scene_builder import UNSEEN_PART_CONFIDENCE
 
     predictor = FakePredictor()
     obj, part = label_maps()
