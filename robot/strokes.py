@@ -37,7 +37,11 @@ POUND_SPEED = 0.35                # m/s commanded
 # the spot is chosen so that the arm can draw that line, or the blow slows to a set-down
 # at its end; where no free spot allows 5 cm, 2 cm (the other stroke actions' depth)
 POUND_THROUGH = (0.05, 0.02)
-SPOT_TRIES = 6                    # free spots tried for the tool's way down
+SPOT_TRIES = 6                    # free spots the tool is brought down at, at most
+SPOT_PLANS = 24                   # free spots planned for it, at most
+# m: after the way down touched something else first, the spots this near the one tried are
+# passed over (the free spots are a 3-4 cm grid: its next few lie by the same neighbour)
+SPOT_AWAY = 0.08
 APPROACH_ABOVE = 0.04             # m above the raised pose the planned way down starts
 BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
@@ -123,7 +127,12 @@ def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point,
     held = frozenset(tu.world.body_geoms(obj))
     others = frozenset(range(tu.model.ngeom)) - held - tu.arm.robot_geoms
     reason, lowered, moved = "", False, False
-    for spot in spots[:SPOT_TRIES]:
+    tried, touched_at = 0, []
+    for spot in spots[:SPOT_PLANS]:
+        if tried == SPOT_TRIES:
+            break
+        if any(np.linalg.norm(spot[:2] - t[:2]) < SPOT_AWAY for t in touched_at):
+            continue
         above_pos, rot = tcp_for(tu.arm, point, spot + [0, 0, raise_by], turn, tcp0)
         below_pos, _ = tcp_for(tu.arm, point, spot - [0, 0, depth], turn, tcp0)
         plan = plan_poses(tu.arm, [("above the spot", above_pos + [0, 0, APPROACH_ABOVE], rot),
@@ -133,10 +142,16 @@ def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point,
         if not plan.ok:
             reason = plan.reason
             continue
-        moved = True
+        moved, tried = True, tried + 1
         # Carrying the tool: a held load leaves a residual joint error the guarded line
         # down absorbs (robot.primitives.LOADED_TOLERANCE).
         motion = tu.arm.move_joints(plan.joints[0], tolerance=LOADED_TOLERANCE)
+        if motion.ok and tu.arm.plan_line(above_pos, rot) is None:
+            # planned from the solution, but not from where the loaded arm stands
+            x, y, z = above_pos
+            reason = (f"{label}: above the spot unreachable in a straight line: "
+                      f"({x:.3f}, {y:.3f}, {z:.3f})")
+            continue
         if motion.ok:
             motion = tu.arm.move_line(above_pos, rot, speed=0.08, what="above the spot",
                                       tolerance=LOADED_TOLERANCE)
@@ -156,6 +171,7 @@ def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point,
             reason = (f"{label}: touched {touched} first, not {tu.target_name(target)} "
                       f"with {part}")
             tu.arm.move_line(above_pos, rot, speed=0.04, what="back above the spot")
+            touched_at.append(spot)
             continue
         reason = f"{label}: never reached {tu.target_name(target)}"
         if motion.ok:        # down to the spot and nothing there
@@ -298,6 +314,20 @@ def _back_above(tu: ToolUse, tool, surface, offset, rot, lift: float) -> str:
     return ""
 
 
+def _blow_path(tu: ToolUse, raised, blow_to, rot, q_rest):
+    """None when the straight line down from the raised tool plans; else the joint path of
+    the way up from ``q_rest`` (where the tool rested on the surface) backwards, on to
+    ``blow_to``: from the raised pose the line's IK can jump to another branch of the arm's
+    joints where the way up, planned from below, did not."""
+    if tu.arm.plan_line(blow_to, rot) is not None:
+        return None
+    up = tu.arm.plan_line(raised, rot, start_q=q_rest)
+    on = tu.arm.plan_line(blow_to, rot, start_q=q_rest)
+    if up is None or on is None:
+        return None
+    return [tu.arm.q] + up[::-1][1:] + on[1:]
+
+
 def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:
     """Strike the target (the table by default) ``BLOWS`` times with the held part."""
     label, failed, frame = _held_onto_surface(tu, "poundWith", obj, part, target,
@@ -325,17 +355,23 @@ def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:
     tu.arm.step_hooks.append(hook)
     try:
         for _ in range(BLOWS):
-            motion = tu.arm.move_line(contact + [0, 0, POUND_RAISE], rot, speed=0.1,
-                                      what="raise")
+            q_rest, raised = tu.arm.q, contact + [0, 0, POUND_RAISE]
+            motion = tu.arm.move_line(raised, rot, speed=0.1, what="raise")
             if not motion.ok:
                 reason = motion.reason
                 break
             state.update(prev=None, speed=None, first=None)
-            tu.arm.move_line(contact - [0, 0, through], rot, speed=POUND_SPEED,
-                             what="blow", guard=lambda: state["first"] is not None)
+            blow_to, struck = contact - [0, 0, through], lambda: state["first"] is not None
+            way = _blow_path(tu, raised, blow_to, rot, q_rest)
+            if way is None:
+                motion = tu.arm.move_line(blow_to, rot, speed=POUND_SPEED, what="blow",
+                                          guard=struck)
+            else:
+                motion = tu.arm.follow(way, struck, tcp_speed=POUND_SPEED,
+                                       tcp_length=POUND_RAISE + through)
             tu.arm.wait(0.1)
             if state["first"] is None:
-                reason = "a blow met nothing"
+                reason = "a blow met nothing" if motion.ok else motion.reason
                 break
             if not state["first"]:
                 reason = f"a blow landed on something else than {part}"

@@ -287,7 +287,56 @@ def test_a_spot_where_the_tool_meets_something_else_first_hands_over_to_the_next
     monkeypatch.setattr(arm, "move_line", first_down_stopped)
     result = run(use, "brushWith", "toothbrush", "brushingPart", None)
     assert result.success, result.reason
-    assert len(downs) >= 2 and np.linalg.norm(downs[1][:2] - downs[0][:2]) > 0.005
+    # the next spot is not one of the grid's neighbours of the first (the same neighbour
+    # would stop it again): the TCP moves with the spot, by at least SPOT_AWAY
+    assert len(downs) >= 2 and np.linalg.norm(downs[1][:2] - downs[0][:2]) >= ST.SPOT_AWAY
+
+
+def test_a_spot_whose_line_above_fails_from_where_the_loaded_arm_stands_hands_over(
+        monkeypatch):
+    """The short line to above the first spot, planned from the plan's solution, made
+    unplannable from where the arm stands (the first line planned from the arm's own
+    joints): the brush is brought down at the next spot instead of failing."""
+    world, arm, _, use, _ = held(("toothbrush",), "toothbrush", seed=0)
+    plan_line, move_line, refused, downs = arm.plan_line, arm.move_line, [], []
+
+    def first_from_here_refused(pos, rot=None, start_q=None):
+        if start_q is None and not refused:
+            refused.append(np.array(pos))
+            return None
+        return plan_line(pos, rot, start_q)
+
+    def recording(pos, *args, **kwargs):
+        if kwargs.get("what") == "down to the surface":
+            downs.append(np.array(pos))
+        return move_line(pos, *args, **kwargs)
+    monkeypatch.setattr(arm, "plan_line", first_from_here_refused)
+    monkeypatch.setattr(arm, "move_line", recording)
+    result = run(use, "brushWith", "toothbrush", "brushingPart", None)
+    assert result.success, result.reason
+    assert len(refused) == 1 and downs                            # all at another spot
+    assert min(np.linalg.norm(d[:2] - refused[0][:2]) for d in downs) > 0.005
+
+
+def test_a_blow_with_no_straight_line_down_from_the_raised_hammer_goes_back_the_way_up(
+        monkeypatch):
+    """The straight line of each blow, from 10 cm above the spot to below the surface, made
+    unplannable (as the IK's branch jump near the base makes it at some spots): the blow
+    follows the way up backwards and still strikes fast enough."""
+    world, arm, _, use, _ = held(("hammer",), "hammer", seed=0)
+    plan_line, refused = arm.plan_line, []
+
+    def no_blow_line(pos, rot=None, start_q=None):
+        # the blow is the only line from where the arm stands longer than the raise
+        if start_q is None and arm.tcp_pose()[0][2] - pos[2] > ST.POUND_RAISE + 0.03:
+            refused.append(pos)
+            return None
+        return plan_line(pos, rot, start_q)
+    monkeypatch.setattr(arm, "plan_line", no_blow_line)
+    result = run(use, "poundWith", "hammer", "poundingPart", None)
+    assert len(refused) >= ST.BLOWS
+    assert result.success, result.reason
+    assert min(result.details["impact_speeds"]) >= ST.IMPACT_SPEED
 
 
 def test_brush_makes_two_strokes_in_contact(monkeypatch):
