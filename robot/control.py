@@ -18,6 +18,7 @@ Everything here acts only through the position actuators' set-points (``data.ctr
 """
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass
@@ -64,6 +65,43 @@ class Motion:
     ok: bool
     reason: str = ""
     stopped_by_guard: bool = False
+
+
+@dataclass(frozen=True)
+class Carried:
+    """A free body held rigidly in the hand: its pose against the TCP's, to move it along
+    when a joint path is checked in the scratch state."""
+    geoms: frozenset
+    qposadr: int                    # its free joint's (x, y, z, qw, qx, qy, qz)
+    offset: np.ndarray              # body origin in the TCP frame
+    turn: np.ndarray                # 3×3 body rotation in the TCP frame
+
+    @classmethod
+    def of(cls, model, data, body: int, tcp_pos, tcp_rot) -> "Carried":
+        joint = int(model.body_jntadr[body])
+        if joint < 0 or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
+            raise RobotError(f"body {model.body(body).name!r} has no free joint to carry")
+        geoms = frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] == body)
+        pos, rot = data.xpos[body], data.xmat[body].reshape(3, 3)
+        return cls(geoms, int(model.jnt_qposadr[joint]), tcp_rot.T @ (pos - tcp_pos),
+                   tcp_rot.T @ rot)
+
+    def place(self, d, tcp_pos, tcp_rot) -> None:
+        """Set the body's free joint in ``d`` to where it is with the TCP at this pose."""
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, (tcp_rot @ self.turn).ravel())
+        d.qpos[self.qposadr:self.qposadr + 3] = tcp_pos + tcp_rot @ self.offset
+        d.qpos[self.qposadr + 3:self.qposadr + 7] = quat
+
+    def hits(self, g, hit, is_robot, ignore=()) -> bool:
+        """Whether the body penetrates any geom but the robot's, its own and ``ignore``."""
+        if not len(g):
+            return False
+        mine = np.isin(g, list(self.geoms))
+        one = mine[:, 0] ^ mine[:, 1]
+        other = np.where(mine[:, 0], g[:, 1], g[:, 0])
+        free = ~is_robot[other] & ~np.isin(other, list(ignore))
+        return bool(np.any(hit & one & free))
 
 
 class Arm:
@@ -163,13 +201,21 @@ class Arm:
         return self.ik.solve(pos, rot, self.q if q_start is None else q_start, restarts,
                              self.allowed)
 
-    def _contacts_at(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """(geom pairs, penetrating?) of the contacts at joint angles ``q`` (scratch state)."""
+    def _contacts_at(self, q, carried: "Carried | None" = None) -> tuple[np.ndarray, np.ndarray]:
+        """(geom pairs, penetrating?) of the contacts at joint angles ``q`` (scratch state),
+        with the ``carried`` object moved along with the TCP."""
         d = self._scratch
         d.qpos[:] = self.data.qpos
         d.qpos[self.qadr] = q
+        if carried is not None:
+            mujoco.mj_kinematics(self.model, d)
+            carried.place(d, d.site_xpos[self.tcp], d.site_xmat[self.tcp].reshape(3, 3))
         mujoco.mj_fwdPosition(self.model, d)
         return pairs(d), np.asarray(d.contact.dist)[: d.ncon] <= 0
+
+    def carried(self, body: int) -> "Carried":
+        """The free body ``body`` (held in the hand) as it sits against the TCP now."""
+        return Carried.of(self.model, self.data, body, *self.tcp_pose())
 
     def collisions(self, q, ignore=()) -> set[int]:
         """Non-robot geoms the arm would touch at joint angles ``q`` (scratch state), other
@@ -199,30 +245,37 @@ class Arm:
     def _folded_in(self, g) -> bool:
         return bool(np.any(self._folded[g[:, 0], g[:, 1]])) if len(g) else False
 
-    def joint_path_clear(self, q_from, q_to, ignore=(), step: float = 0.05) -> bool:
+    def joint_path_clear(self, q_from, q_to, ignore=(), step: float = 0.05,
+                         carried: "Carried | None" = None) -> bool:
         """Whether the straight joint path :meth:`move_joints` takes from ``q_from`` to
         ``q_to`` (the short way round the endless joints) keeps the arm off itself and off
-        every world geom but ``ignore``, sampled every ``step`` rad of the largest joint."""
+        every world geom but ``ignore``, sampled every ``step`` rad of the largest joint;
+        with ``carried``, the held object moved along keeps off them too."""
         q_from = np.asarray(q_from, float)
         delta = self.nearest(q_from, q_to) - q_from
         n = max(1, int(math.ceil(np.max(np.abs(delta)) / step)))
         for k in range(1, n + 1):
-            g, hit = self._contacts_at(q_from + delta * k / n)
-            if self._folded_in(g) or self._collisions_in(g, hit, ignore):
+            g, hit = self._contacts_at(q_from + delta * k / n, carried)
+            if self._folded_in(g) or self._collisions_in(g, hit, ignore) or \
+                    (carried is not None and carried.hits(g, hit, self.is_robot, ignore)):
                 return False
         return True
 
-    def move_joints_clear(self, q_target, ignore=(), speed_scale: float = 1.0) -> Motion:
+    def move_joints_clear(self, q_target, ignore=(), speed_scale: float = 1.0,
+                          carried: "Carried | None" = None,
+                          tolerance: float | None = None) -> Motion:
         """:meth:`move_joints` to ``q_target``, by way of the home pose when the straight
         joint path would touch the world (other than ``ignore``) or fold the arm and both
-        legs by home are clear; straight otherwise."""
+        legs by home are clear; straight otherwise. ``carried``: the held object is checked
+        along the paths too (:meth:`joint_path_clear`); ``tolerance`` as for
+        :meth:`move_joints`."""
         q_now = self.q
         home = self.nearest(q_now, W.HOME_QPOS)
-        if not self.joint_path_clear(q_now, q_target, ignore=ignore) and \
-                self.joint_path_clear(q_now, home, ignore=ignore) and \
-                self.joint_path_clear(home, q_target, ignore=ignore):
-            return self.sweep([home, self.nearest(home, q_target)], scale=speed_scale)
-        return self.move_joints(q_target, speed_scale=speed_scale)
+        clear = functools.partial(self.joint_path_clear, ignore=ignore, carried=carried)
+        if not clear(q_now, q_target) and clear(q_now, home) and clear(home, q_target):
+            return self.follow([q_now, home, self.nearest(home, q_target)], None, tolerance,
+                               speed_scale)
+        return self.move_joints(q_target, speed_scale=speed_scale, tolerance=tolerance)
 
     def collides(self, q, ignore=()) -> bool:
         return bool(self.collisions(q, ignore))

@@ -72,7 +72,8 @@ def hand_over(p: Primitives) -> Result:
     # The straight joint path there can fold the arm onto itself or sweep the held object
     # through the table (from a grasp taken from the side the wrist turns far): then by
     # way of the home pose, if both legs are clear.
-    motion = p.arm.move_joints_clear(q, ignore=p.held_geoms(), speed_scale=0.6)
+    motion = p.arm.move_joints_clear(q, ignore=p.held_geoms(), speed_scale=0.6,
+                                     carried=p.arm.carried(p.world.object_body(obj)))
     p.arm.wait(0.5)
     on_part = p.arm.fingers_touching(geoms)
     reached = float(np.linalg.norm(p.arm.tcp_pose()[0] - HANDOVER_POS))

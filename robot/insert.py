@@ -88,14 +88,15 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     if not plan.ok:
         return Result("insertInTo", False, plan.reason)
     # To the planned joints (the line down was checked from them), by way of home if the
-    # straight joint path would sweep the hand through the target or anything else (the
-    # target may be touched only on the way down), then straight down.
-    motion = tu.arm.move_joints_clear(plan.joints[0], ignore=held)
+    # straight joint path would sweep the hand or what it holds through the target or
+    # anything else (the target may be touched only on the way down), then straight down.
+    motion = tu.arm.move_joints_clear(plan.joints[0], ignore=held,
+                                      carried=tu.arm.carried(tu.world.object_body(obj)))
     if motion.ok:
         motion = tu.arm.move_line(above_tcp, rot, speed=0.06, what="above the opening")
     if motion.ok:
         # Aimed again from where the target and the tip are now: a tool's far end may
-        # nudge the target on the way (the hand's path is checked, what it holds is not).
+        # still nudge the target on the way (the check samples the path; it swings).
         # If the arm cannot draw that line, the planned aim stands.
         aims = _aims(cavity, *L.cavity_frame(tu.world, target)[1:], depth)
         above_now, goal_now = _tcp_putting_tip(tu, held, aims[2], aims[1])

@@ -59,8 +59,12 @@ def place_on(p: Primitives, dest: tuple[str, str] | None = None) -> Result:
                       free=(0, 1), lines=((0, 1), (1, 2)))
     if not plan.ok:
         return Result("placeOn", False, plan.reason)
-    # Carrying a load the arm may keep a little joint error; the set-down is guarded.
-    motion = p.arm.move_joints(plan.joints[0], tolerance=LOADED_TOLERANCE)
+    # Carrying a load the arm may keep a little joint error; the set-down is guarded. The
+    # way over the spot goes by home when the straight joint path would sweep the arm or
+    # what it holds through another object.
+    motion = p.arm.move_joints_clear(plan.joints[0], ignore=p.held_geoms(),
+                                     carried=p.arm.carried(p.world.object_body(obj)),
+                                     tolerance=LOADED_TOLERANCE)
     if motion.ok and np.linalg.norm(via - above) > 1e-6:
         motion = p.arm.move_line(above, rot, speed=0.1, tolerance=LOADED_TOLERANCE,
                                  what="above the spot")

@@ -505,6 +505,37 @@ def test_insert_turns_a_knife_held_lying_tip_down_into_the_cup():
     assert prims.held == ("knife", "holdingPart")
 
 
+def test_a_carried_object_moves_with_the_hand_in_the_joint_path_check():
+    # The can held: at the joints now the check's copy of it sits where it is; turned by
+    # the base joint it stays put against the TCP. A bottle moved to where the can would
+    # be there makes that joint path unclear with the can carried, and the contact found
+    # there is the can's with the bottle.
+    world, arm, prims, _, _ = tools(("can", "bottle"), seed=0)
+    assert G.grasp(prims, "can", "containingPart").success
+    body, bottle = world.object_body("can"), world.object_body("bottle")
+    carried = arm.carried(body)
+    q0 = arm.q
+    arm._contacts_at(q0, carried)
+    scratch = arm._scratch
+    assert np.allclose(scratch.xpos[body], world.data.xpos[body], atol=1e-6)
+    assert np.allclose(scratch.xmat[body], world.data.xmat[body], atol=1e-6)
+    q1 = q0.copy()
+    q1[0] += 0.6
+    g, hit = arm._contacts_at(q1, carried)
+    tcp, rot = scratch.site_xpos[arm.tcp].copy(), scratch.site_xmat[arm.tcp].reshape(3, 3)
+    assert np.allclose(rot.T @ (scratch.xpos[body] - tcp), carried.offset, atol=1e-6)
+    there = scratch.xpos[body].copy()
+    assert arm.joint_path_clear(q0, q1, ignore=world.body_geoms("can"), carried=carried)
+    qadr = world.model.jnt_qposadr[world.model.body_jntadr[bottle]]
+    world.data.qpos[qadr:qadr + 3] = there + [0.0, 0.0, 0.02]
+    mujoco.mj_forward(world.model, world.data)
+    assert not arm.joint_path_clear(q0, q1, ignore=world.body_geoms("can"), carried=carried)
+    g, hit = arm._contacts_at(q1, carried)
+    assert carried.hits(g, hit, arm.is_robot)
+    with pytest.raises(RobotError, match="no free joint"):
+        arm.carried(world.table_body)
+
+
 def test_insert_aims_again_at_a_target_nudged_on_the_way(monkeypatch):
     """The held tool's far end may push the target on the way above it (only the hand's
     own path is checked): the tip is aimed at the opening where it is then."""
