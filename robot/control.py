@@ -67,7 +67,7 @@ class Motion:
     stopped_by_guard: bool = False
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Carried:
     """A free body held rigidly in the hand: its pose against the TCP's, to move it along
     when a joint path is checked in the scratch state."""
