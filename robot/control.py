@@ -61,10 +61,12 @@ def wrap(angle: float) -> float:
 
 @dataclass
 class Motion:
-    """What a move did: ``ok`` False means it stopped short (``reason`` says why)."""
+    """What a move did: ``ok`` False means it stopped short (``reason`` says why);
+    ``unplanned``: it did not start (no straight line from here), the arm has not moved."""
     ok: bool
     reason: str = ""
     stopped_by_guard: bool = False
+    unplanned: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -395,7 +397,7 @@ class Arm:
         qs = self.plan_line(pos, rot)
         if qs is None:
             return Motion(False, f"{what} unreachable in a straight line: "
-                                 f"({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f})")
+                                 f"({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f})", unplanned=True)
         length = float(np.linalg.norm(np.asarray(pos) - self.tcp_pose()[0]))
         return self.follow(qs, guard, tolerance, tcp_speed=min(speed, LINEAR_SPEED),
                            tcp_length=max(length, 1e-6))

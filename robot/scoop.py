@@ -17,7 +17,6 @@ from dataclasses import replace
 import numpy as np
 
 from robot import liquid as L
-from robot.control import Motion
 from robot.planning import plan_poses, rotation, tcp_for
 from robot.primitives import Result
 from robot.strokes import CUT_TILT, strokes, to_surface, tool_frame
@@ -113,16 +112,17 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
             radial = math.atan2(towards[1], towards[0])
     heading_now = math.atan2(u[1], u[0])
     tcp0 = tu.arm.tcp_pose()                 # where the hand held the part at c0
-    planned = {"reason": None}
+    unplanned = None                         # why the first heading that did not plan failed
 
     def plans():
-        """The headings whose poses plan, in order: (d, tip_axis, poses, high)."""
+        """The headings whose poses plan, in order: (tip_axis, poses, high)."""
         for k in (0, 1, -1, 2, -2, 3, -3, 4):
             plan = heading_plan(k)
             if plan is not None:
                 yield plan
 
     def heading_plan(k):
+        nonlocal unplanned
         heading = radial + k * math.pi / 4
         turn = rotation([0, 0, 1.0], heading - heading_now)
         d = np.array([math.cos(heading), math.sin(heading), 0.0])
@@ -160,8 +160,8 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         poses.append(("lift out", poses[-1][1] + [0, 0, depth + 0.06], poses[-1][2]))
         plan = plan_poses(tu.arm, poses, label, held=tu.prim.held_geoms(), free=())
         if plan.ok:
-            return d, tip_axis, poses, high
-        planned["reason"] = planned["reason"] or plan.reason
+            return tip_axis, poses, high
+        unplanned = unplanned or plan.reason
         return None
 
     tool = list(tu.world.part_geoms(obj, part))
@@ -183,7 +183,7 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
     tu.arm.step_hooks.append(hook)
     try:
         motion, tip_axis = None, None
-        for d, tip_axis, poses, high in plans():
+        for tip_axis, poses, high in plans():
             motion = tu.arm.move_to(poses[0][1], poses[0][2], what="above the container")
             if not motion.ok:
                 break
@@ -192,19 +192,15 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
             miss = (high + [0, 0, depth + SCOOP_ABOVE]) - \
                 tu.points(tu.world.part_geoms(obj, part)).mean(axis=0)
             poses = poses[:1] + [(n, p + miss, r) for n, p, r in poses[1:]]
-            if tu.arm.plan_line(poses[1][1], poses[1][2]) is None:
-                # No straight line down from the branch the arm came above the container
-                # on: nothing has gone into it yet, so the next heading is tried.
-                x, y, z = poses[1][1]
-                motion = Motion(False, f"into the container unreachable in a straight line: "
-                                       f"({x:.3f}, {y:.3f}, {z:.3f})")
-                continue
             motion = tu.arm.move_line(poses[1][1], poses[1][2], speed=0.05,
                                       what="into the container",
                                       guard=lambda: tu.arm.hand_touches(others))
-            break
+            if not motion.unplanned:
+                break
+            # No straight line down from the branch the arm came above the container on:
+            # nothing has gone into it yet, so the next heading is tried.
         if motion is None:
-            return Result("scoopWith", False, planned["reason"])
+            return Result("scoopWith", False, unplanned)
         if motion.ok and not motion.stopped_by_guard:
             motion = tu.arm.move_line(poses[2][1], poses[2][2], speed=0.02,
                                       what="onto the floor")

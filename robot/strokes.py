@@ -146,15 +146,13 @@ def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point,
         # Carrying the tool: a held load leaves a residual joint error the guarded line
         # down absorbs (robot.primitives.LOADED_TOLERANCE).
         motion = tu.arm.move_joints(plan.joints[0], tolerance=LOADED_TOLERANCE)
-        if motion.ok and tu.arm.plan_line(above_pos, rot) is None:
-            # planned from the solution, but not from where the loaded arm stands
-            x, y, z = above_pos
-            reason = (f"{label}: above the spot unreachable in a straight line: "
-                      f"({x:.3f}, {y:.3f}, {z:.3f})")
-            continue
         if motion.ok:
             motion = tu.arm.move_line(above_pos, rot, speed=0.08, what="above the spot",
                                       tolerance=LOADED_TOLERANCE)
+            if motion.unplanned:
+                # planned from the solution, but not from where the loaded arm stands
+                reason = f"{label}: {motion.reason}"
+                continue
         if not motion.ok:
             return Result(action, False, f"{label}: {motion.reason}"), None, moved
         motion = tu.arm.move_line(below_pos, rot, speed=0.04, what="down to the surface",
@@ -315,12 +313,10 @@ def _back_above(tu: ToolUse, tool, surface, offset, rot, lift: float) -> str:
 
 
 def _blow_path(tu: ToolUse, raised, blow_to, rot, q_rest):
-    """None when the straight line down from the raised tool plans; else the joint path of
-    the way up from ``q_rest`` (where the tool rested on the surface) backwards, on to
-    ``blow_to``: from the raised pose the line's IK can jump to another branch of the arm's
-    joints where the way up, planned from below, did not."""
-    if tu.arm.plan_line(blow_to, rot) is not None:
-        return None
+    """The joint path of the way up from ``q_rest`` (where the tool rested on the surface)
+    backwards, on to ``blow_to``, or None: from the raised pose the straight line's IK can
+    jump to another branch of the arm's joints where the way up, planned from below, did
+    not."""
     up = tu.arm.plan_line(raised, rot, start_q=q_rest)
     on = tu.arm.plan_line(blow_to, rot, start_q=q_rest)
     if up is None or on is None:
@@ -362,11 +358,10 @@ def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:
                 break
             state.update(prev=None, speed=None, first=None)
             blow_to, struck = contact - [0, 0, through], lambda: state["first"] is not None
-            way = _blow_path(tu, raised, blow_to, rot, q_rest)
-            if way is None:
-                motion = tu.arm.move_line(blow_to, rot, speed=POUND_SPEED, what="blow",
-                                          guard=struck)
-            else:
+            motion = tu.arm.move_line(blow_to, rot, speed=POUND_SPEED, what="blow",
+                                      guard=struck)
+            way = _blow_path(tu, raised, blow_to, rot, q_rest) if motion.unplanned else None
+            if way is not None:
                 motion = tu.arm.follow(way, struck, tcp_speed=POUND_SPEED,
                                        tcp_length=POUND_RAISE + through)
             tu.arm.wait(0.1)

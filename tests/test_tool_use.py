@@ -380,8 +380,8 @@ def test_scoop_into_the_bowl_carries_drops_out():
 
 
 def no_line_down(arm, monkeypatch, failing):
-    """Make the scoop's check of the straight line down into the container (the arm's only
-    ``plan_line`` call from where it stands) fail on the calls numbered in ``failing``;
+    """Make the scoop's straight line down into the container (its only line planned from
+    where the arm stands, by ``move_line``) unplannable on the calls numbered in ``failing``;
     return the TCP rotations the arm was sent above the container at."""
     plan_line, move_to, calls, aboves = arm.plan_line, arm.move_to, [], []
 
