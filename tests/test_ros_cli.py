@@ -44,6 +44,15 @@ def test_the_graph_lists_every_endpoint_and_draws_it(tmp_path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_the_graph_picture_gives_every_arrow_a_label_clear_of_the_others(tmp_path):
+    from intent.harness.ros.figure import draw_graph, edges
+    boxes = draw_graph(tmp_path / "graph.png")
+    assert len(boxes) == len(edges())
+    crossed = [(i, j) for i, a in enumerate(boxes) for j, b in enumerate(boxes[:i])
+               if a.overlaps(b)]
+    assert not crossed
+
+
 @pytest.fixture
 def localhost_context():
     import rclpy

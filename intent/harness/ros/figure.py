@@ -17,6 +17,7 @@ SHORT = {"sensor_msgs/msg/Image": "Image", "std_msgs/msg/String": "String",
          "std_srvs/srv/SetBool": "SetBool", "sensor_msgs/msg/JointState": "JointState",
          "trajectory_msgs/msg/JointTrajectory": "JointTrajectory"}
 LEFT_OUT = ("/intent/errors",)     # every node publishes it: a footnote, not 4 arrows
+LABEL_AT = (0.5, 0.38, 0.62, 0.3, 0.7)    # where along its arrow a label may go, in order
 
 
 def edges() -> dict[tuple[str, str], list[str]]:
@@ -37,7 +38,8 @@ def edges() -> dict[tuple[str, str], list[str]]:
     return out
 
 
-def draw_graph(path) -> None:
+def draw_graph(path) -> list:
+    """Draw the graph into the PNG ``path``; returns the labels' boxes (display pixels)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -53,6 +55,7 @@ def draw_graph(path) -> None:
     ax.text(fx0 + 0.05, fy1 - 0.08, "intent ros run --sim: one process", fontsize=9,
             color="0.35", va="top")
     pairs = edges()
+    renderer, placed = fig.canvas.get_renderer(), []
     for (src, dst), labels in pairs.items():
         (x0, y0), (x1, y1) = LAYOUT[src], LAYOUT[dst]
         back = (dst, src) in pairs
@@ -62,19 +65,29 @@ def draw_graph(path) -> None:
                     arrowprops=dict(arrowstyle="-|>", lw=1.3, color="C3" if service else "0.2",
                                     ls="--" if service else "-", shrinkA=30, shrinkB=30,
                                     connectionstyle=f"arc3,rad={rad}"))
-        # the label on the curve's middle: arc3 puts its control point at the chord's
-        # middle + rad·(dy, −dx), and a quadratic Bézier passes halfway to it
-        mx, my = (x0 + x1) / 2, (y0 + y1) / 2
+        # the label on the curve: arc3 puts its control point at the chord's middle +
+        # rad·(dy, −dx) (a quadratic Bézier); at its middle, or further along where that
+        # would cover a label already drawn (two arrows crossing)
         dx, dy = x1 - x0, y1 - y0
+        cx, cy = (x0 + x1) / 2 + rad * dy, (y0 + y1) / 2 - rad * dx
         norm = max((dx * dx + dy * dy) ** 0.5, 1e-9)
-        side = rad / 2 * norm + (0.1 if back else 0.0)
-        lx, ly = mx + dy / norm * side, my - dx / norm * side
-        ha = "center"
-        if back and abs(dy) > abs(dx):   # two labels of a vertical pair: one on each side
-            ha = "right" if lx < mx else "left"
-        ax.text(lx, ly, "\n".join(labels), fontsize=7, ha=ha, va="center",
-                color="C3" if service else "0.1",
-                bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
+        for t in LABEL_AT:
+            def along(a, c, b):
+                return (1 - t) ** 2 * a + 2 * (1 - t) * t * c + t * t * b
+            lx = along(x0, cx, x1) + (dy / norm * 0.1 if back else 0.0)
+            ly = along(y0, cy, y1) - (dx / norm * 0.1 if back else 0.0)
+            ha = "center"
+            if back and abs(dy) > abs(dx):   # two labels of a vertical pair: one each side
+                ha = "right" if lx < (x0 + x1) / 2 else "left"
+            text = ax.text(lx, ly, "\n".join(labels), fontsize=7, ha=ha, va="center",
+                           color="C3" if service else "0.1",
+                           bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none",
+                                     alpha=0.85))
+            box = text.get_window_extent(renderer)
+            if not any(box.overlaps(other) for other in placed) or t == LABEL_AT[-1]:
+                placed.append(box)
+                break
+            text.remove()
     for name, (x, y) in LAYOUT.items():
         inside = name in graph.NODES
         sim = name in graph.SIM_ONLY or name == "executor"
@@ -91,6 +104,7 @@ def draw_graph(path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    return placed
 
 
 __all__ = ["draw_graph", "edges", "LAYOUT"]
