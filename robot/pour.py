@@ -9,8 +9,9 @@ mouth is all that is checked and the reason says so.
 The way: carried upright to beside the target, clear of its top (or, for a target at the
 edge of the reach, nearer to or above it, clear of its rim); tilted open-loop until
 just before liquid would leave; from there servoed on the container's measured pose (a
-friction grip lets it turn in the hand), held until the drops have run out, tilted back
-halfway about the lip; all of it with the noslip post-solver on (``World.firm_grip``).
+friction grip lets it turn in the hand) and on the target's (it may have been pushed on
+the way), held until the drops have run out, tilted back halfway about the lip; all of
+it with the noslip post-solver on (``World.firm_grip``).
 """
 from __future__ import annotations
 
@@ -52,6 +53,7 @@ CARRY_JUMP = 0.5                  # rad in any joint between way-points: more is
 POUR_SERVO_FROM = math.radians(70)
 POUR_SERVO_STEP = math.radians(5)  # at most this much more tilt per correction: less slip
 POUR_SERVO_TOL = 0.003            # m of lip error left uncorrected
+POUR_SERVO_RISE = 0.04            # m the lip may stand above its aim (see _servo_pour)
 POUR_SERVO_TRIES = 20             # corrections on the way to full tilt
 POUR_HOLD_CHECK = 0.2             # s between corrections while the drops run out
 # Drops leave over the lip and land this far beyond it along the pour heading (measured:
@@ -160,7 +162,11 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     carried = tu.points(list(tu.world.body_geoms(obj)) + hand)
     target_top = float(tu.points(tu.world.body_geoms(tobj))[:, 2].max())
     base_goal = goal
-    for top, option, lift, setback in attempts:
+    tcp0 = tu.arm.tcp_pose()        # the poses below are planned from the hand's pose now
+
+    def planned(top, option, lift, setback):
+        """The attempt's way-points and their joints, or (None, why not), from the joints
+        the arm has now (``plan_chain`` starts there)."""
         turn = option[0]
         d = heading(option)
         axis = np.cross([0.0, 0.0, 1.0], d)
@@ -174,43 +180,54 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
         # and 5 cm (or a share of that, from above the target's rim).
         back = setback * (t_cav.radius + s_cav.radius + 0.05)
         start = goal - back * d + [0, 0, lift]
-        poses = [("above the target", *tcp_for(tu.arm, lip, start, turn))]
+        poses = [("above the target", *tcp_for(tu.arm, lip, start, turn, tcp0))]
         angles = np.linspace(0, top, 10)[1:]
         for ang in angles:
             frac = min(1.0, ang / math.radians(80))
             m_goal = start + frac * (goal - start)
             poses.append((f"tilt {math.degrees(ang):.0f} deg",
-                          *tcp_for(tu.arm, lip, m_goal, rotation(axis, ang) @ turn)))
+                          *tcp_for(tu.arm, lip, m_goal, rotation(axis, ang) @ turn, tcp0)))
         plan = plan_chain(tu.arm, poses, label)
         if not plan.ok:
-            reason = reason or plan.reason
-            continue
-        chosen = (d, axis, list(plan.joints), top, angles, poses, goal, setback)
-        break
+            return None, plan.reason
+        return (d, axis, list(plan.joints), top, angles, poses, goal, setback), None
+
+    for k, attempt in enumerate(attempts):
+        chosen, why = planned(*attempt)
+        if chosen is not None:
+            break
+        reason = reason or why
     if chosen is None:
         return Result("pourWith", False, reason)
     d, axis, plan, top, angles, poses, goal, setback = chosen
     start_pose = poses[0]
     max_tilt = [0.0]
     over = [False]
-    t_axis_xy = t_pos[:2]
     aim = goal - STREAM_LEAD * d
+
+    def nudge():        # how far the target has slid since the pour was planned
+        return np.append(tu.data.xpos[t_body][:2] - t_pos[:2], 0.0)
 
     def watch():
         tilt, m = _lip(tu, s_body, s_cav)
         if tilt > max_tilt[0]:
             max_tilt[0] = tilt
-        if tilt >= POUR_ANGLE and np.hypot(*(m[:2] - t_axis_xy)) < footprint:
+        if tilt >= POUR_ANGLE and np.hypot(*(m[:2] - tu.data.xpos[t_body][:2])) < footprint:
             over[0] = True
     tu.arm.step_hooks.append(watch)
     try:
         motion = _carry_over(tu, obj, tobj, start_pose, plan[0])
         if motion.ok and np.max(np.abs(tu.arm.q - plan[0])) > CARRY_JUMP:
             # The carry arrived on another IK branch than the plan's: the tilt is planned
-            # again from here, or the first way-point would swing the container over.
-            again = plan_chain(tu.arm, poses, label)
-            if again.ok:
-                plan = list(again.joints)
+            # again from here (this start's shallower tilts too: the branch may not reach
+            # the deepest), or the first way-point would swing the container over.
+            top_now, option, lift, setback_now = attempts[k]
+            for shallower in [t for t in tilts if t <= top_now]:
+                again, _ = planned(shallower, option, lift, setback_now)
+                if again is not None and np.max(np.abs(tu.arm.q - again[2][0])) <= CARRY_JUMP:
+                    d, axis, plan, top, angles, poses, goal, setback = again
+                    aim = goal - STREAM_LEAD * d
+                    break
         if motion.ok:
             # One continuous tilt up to where the liquid would start to leave: a friction
             # grip creeps under a held load, so the turn does not stop at every way-point.
@@ -218,12 +235,14 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
             motion = tu.arm.sweep(plan[:1] + ahead)
         # Servoed from the measured pose whatever the open-loop part left (a residual
         # joint error included).
-        _servo_pour(tu, s_body, s_cav, axis, aim, top, POUR_SERVO_TRIES)
+        # The aim follows a target nudged on the way (the carried container can brush it
+        # and push it by centimetres).
+        _servo_pour(tu, s_body, s_cav, axis, aim + nudge(), top, POUR_SERVO_TRIES)
         waited = 0.0
         while waited < POUR_HOLD and liquid is not None and liquid.inside(tu.world, obj):
             tu.arm.wait(POUR_HOLD_CHECK)
             waited += POUR_HOLD_CHECK
-            _servo_pour(tu, s_body, s_cav, axis, aim, top, 1)
+            _servo_pour(tu, s_body, s_cav, axis, aim + nudge(), top, 1)
         tu.arm.wait(0.5 if liquid is not None else POUR_HOLD)
         # Tilt back halfway about the lip (what still drips, drips into the target).
         lip_now = _lip(tu, s_body, s_cav)[1]
@@ -326,17 +345,23 @@ def _lip(tu: ToolUse, body: int, cavity: L.Cavity) -> tuple[float, np.ndarray]:
 
 def _servo_pour(tu: ToolUse, body: int, cavity: L.Cavity, axis, aim, top: float,
                 tries: int) -> None:
-    """Bring the held container's measured lip to ``aim`` and its tilt towards ``top``
-    in small corrections (each planned from the pose measured now); a correction the
+    """Bring the held container's measured lip over ``aim`` and its tilt towards ``top``
+    in small corrections (each planned from the pose measured now). The lip may stand up
+    to ``POUR_SERVO_RISE`` above ``aim`` (the stream falls on the same spot): where the arm,
+    folded near its base, meets itself, the same tilt is reached higher. A correction the
     arm cannot reach is halved, then dropped."""
     for _ in range(tries):
         tilt, lip = _lip(tu, body, cavity)
         more = float(np.clip(top - tilt, 0.0, POUR_SERVO_STEP))
-        if more < math.radians(1) and np.linalg.norm(lip - aim) < POUR_SERVO_TOL:
+        if more < math.radians(1) and _lip_error(lip, aim) < POUR_SERVO_TOL:
             return
+        # On the segment above the aim: the nearest point first, then higher.
+        height = float(np.clip(lip[2] - aim[2], 0.0, POUR_SERVO_RISE))
+        rises = dict.fromkeys((height, min(POUR_SERVO_RISE, height + 0.5 * POUR_SERVO_RISE),
+                               POUR_SERVO_RISE))
         q = None
-        for turn in (more, 0.5 * more, 0.0):
-            pos, rot = tcp_for(tu.arm, lip, aim, rotation(axis, turn))
+        for turn, rise in [(t, r) for t in (more, 0.5 * more) for r in rises] + [(0.0, height)]:
+            pos, rot = tcp_for(tu.arm, lip, aim + [0.0, 0.0, rise], rotation(axis, turn))
             q = tu.arm.solve_ik(pos, rot, q_start=tu.arm.q, restarts=0)
             if q is not None and np.max(np.abs(q - tu.arm.q)) < POUR_JUMP:
                 break
@@ -344,6 +369,13 @@ def _servo_pour(tu: ToolUse, body: int, cavity: L.Cavity, axis, aim, top: float,
         if q is None:
             return
         tu.arm.sweep([q], scale=0.5)
+
+
+def _lip_error(lip, aim) -> float:
+    """How far the lip is from the segment from ``aim`` up ``POUR_SERVO_RISE``."""
+    over = float(np.hypot(*(lip[:2] - aim[:2])))
+    dz = float(lip[2] - aim[2])
+    return math.hypot(over, max(0.0, -dz, dz - POUR_SERVO_RISE))
 
 
 def _round(tu: ToolUse, obj: str) -> bool:

@@ -20,7 +20,7 @@ from robot import strokes as ST  # noqa: E402
 from robot import tool_use as T  # noqa: E402
 from robot import world as W  # noqa: E402
 from robot.control import Arm  # noqa: E402
-from robot.planning import rotation  # noqa: E402
+from robot.planning import Plan, rotation  # noqa: E402
 from robot.primitives import Primitives  # noqa: E402
 
 
@@ -463,6 +463,100 @@ def test_pour_from_the_mug_into_the_bottle_mouth():
     result = run(use, "pourWith", "mug", "containingPart", ("bottle", "containingPart"))
     assert result.success, result.reason
     assert liquids["mug"].inside(world, "bottle") >= 8
+
+
+def test_a_pour_servo_that_cannot_reach_the_tilt_at_its_aim_reaches_it_higher(monkeypatch):
+    # The mug's pour of the test above with every servo correction refused while the lip
+    # would stand less than 2 cm above its aim (as where the arm, folded near its base,
+    # meets itself): the corrections take the lip higher over the same mouth, so the tilt
+    # still passes the pouring angle and the drops still land in the bottle.
+    world, arm, _, use, liquids = held(("bottle", "mug"), "mug", seed=1, liquid={"mug": 12})
+    servo, tcp_for, solve_ik = PO._servo_pour, PO.tcp_for, arm.solve_ik
+    state = {"aim": None, "goal": None, "raised": 0}
+
+    def servoed(tu, body, cavity, axis, aim, top, tries):
+        state["aim"] = np.asarray(aim, float)
+        return servo(tu, body, cavity, axis, aim, top, tries)
+
+    def goal_recorded(arm_, point_now, point_goal, turn, tcp=None):
+        state["goal"] = np.asarray(point_goal, float)
+        return tcp_for(arm_, point_now, point_goal, turn, tcp)
+
+    def refused_low(pos, rot=None, q_start=None, restarts=2):
+        if state["aim"] is not None and state["goal"][2] < state["aim"][2] + 0.02:
+            return None
+        if state["aim"] is not None:
+            state["raised"] += 1
+        return solve_ik(pos, rot, q_start, restarts)
+    monkeypatch.setattr(PO, "_servo_pour", servoed)
+    monkeypatch.setattr(PO, "tcp_for", goal_recorded)
+    monkeypatch.setattr(arm, "solve_ik", refused_low)
+    result = run(use, "pourWith", "mug", "containingPart", ("bottle", "containingPart"))
+    assert state["raised"] > 0                      # the servo did move, raised
+    assert result.details["max_tilt_deg"] >= math.degrees(PO.POUR_ANGLE), result.reason
+    assert result.success, result.reason
+    assert liquids["mug"].inside(world, "bottle") >= PO.POUR_FRACTION * 12
+
+
+def test_a_carry_that_arrives_on_another_branch_pours_at_a_tilt_that_branch_reaches(
+        monkeypatch):
+    # The pour's plan made before the carry ends on joints the carry does not arrive at
+    # (another branch: here a plan whose first joints are turned 1 rad from where the
+    # carry ends), and from where the carry arrives the deepest tilt does not plan: the
+    # pour is planned again from there at the next tilt, and pours.
+    world, arm, _, use, liquids = held(("bottle", "mug"), "mug", seed=1, liquid={"mug": 12})
+    plan_chain, carry = PO.plan_chain, PO._carry_over
+    state = {"carried": False, "tops": []}
+
+    def carried(*args):
+        state["carried"] = True
+        return carry(*args)
+
+    def chain(arm_, poses, what, jump=1.2):
+        if not what.startswith("pourWith"):           # the carry's own upright path
+            return plan_chain(arm_, poses, what, jump)
+        top = round(float(poses[-1][0].split()[1]))   # "tilt 108 deg"
+        if not state["carried"]:
+            plan = plan_chain(arm_, poses, what, jump)
+            if plan.ok:        # another branch at the start
+                return Plan((plan.joints[0] + [0, 0, 0, 0, 0, 1.0],) + plan.joints[1:])
+            return plan
+        state["tops"].append(top)
+        if top == round(math.degrees(PO.POUR_TILTS_OPEN[0])):
+            return Plan((), f"{what}: refused")
+        return plan_chain(arm_, poses, what, jump)
+    monkeypatch.setattr(PO, "_carry_over", carried)
+    monkeypatch.setattr(PO, "plan_chain", chain)
+    result = run(use, "pourWith", "mug", "containingPart", ("bottle", "containingPart"))
+    deepest, next_one = (round(math.degrees(t)) for t in PO.POUR_TILTS_OPEN)
+    assert state["tops"][:2] == [deepest, next_one]
+    assert result.success, result.reason
+    assert result.details["max_tilt_deg"] < deepest - 2      # poured at the next tilt
+    assert liquids["mug"].inside(world, "bottle") >= PO.POUR_FRACTION * 12
+
+
+def test_a_pour_follows_a_target_nudged_on_the_way(monkeypatch):
+    # The bottle of the mug's pour above slid 3 cm away from the hand while the mug was
+    # carried to the pour's start (as a carried container brushing it does): the stream is
+    # aimed at the bottle's mouth where it is then, not where the pour was planned.
+    world, arm, _, use, liquids = held(("bottle", "mug"), "mug", seed=1, liquid={"mug": 12})
+    carry = PO._carry_over
+    body = world.object_body("bottle")
+    qadr = world.model.jnt_qposadr[world.model.body_jntadr[body]]
+    start = world.object_pose("bottle")[0].copy()
+
+    def nudged(*args):
+        motion = carry(*args)
+        away = world.object_pose("bottle")[0][:2] - arm.tcp_pose()[0][:2]
+        world.data.qpos[qadr:qadr + 2] += 0.03 * away / np.linalg.norm(away)
+        world.data.qvel[:] = 0.0
+        mujoco.mj_forward(world.model, world.data)
+        return motion
+    monkeypatch.setattr(PO, "_carry_over", nudged)
+    result = run(use, "pourWith", "mug", "containingPart", ("bottle", "containingPart"))
+    assert np.linalg.norm(world.object_pose("bottle")[0][:2] - start[:2]) > 0.025
+    assert result.success, result.reason
+    assert liquids["mug"].inside(world, "bottle") >= PO.POUR_FRACTION * 12
 
 
 def test_pour_into_a_cup_at_the_far_corner_starts_nearer_to_it():
