@@ -222,8 +222,8 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
             # again from here (this start's shallower tilts too: the branch may not reach
             # the deepest), or the first way-point would swing the container over.
             top_now, option, lift, setback_now = attempts[k]
-            for shallower in [t for t in tilts if t <= top_now]:
-                again, _ = planned(shallower, option, lift, setback_now)
+            for top_again in [t for t in tilts if t <= top_now]:
+                again, _ = planned(top_again, option, lift, setback_now)
                 if again is not None and np.max(np.abs(tu.arm.q - again[2][0])) <= CARRY_JUMP:
                     d, axis, plan, top, angles, poses, goal, setback = again
                     aim = goal - STREAM_LEAD * d
@@ -234,9 +234,8 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
             ahead = [q for q, ang in zip(plan[1:], angles) if ang <= POUR_SERVO_FROM]
             motion = tu.arm.sweep(plan[:1] + ahead)
         # Servoed from the measured pose whatever the open-loop part left (a residual
-        # joint error included).
-        # The aim follows a target nudged on the way (the carried container can brush it
-        # and push it by centimetres).
+        # joint error included), at the target where it is now (the carried container
+        # can brush it on the way and push it by centimetres).
         _servo_pour(tu, s_body, s_cav, axis, aim + nudge(), top, POUR_SERVO_TRIES)
         waited = 0.0
         while waited < POUR_HOLD and liquid is not None and liquid.inside(tu.world, obj):
