@@ -47,6 +47,7 @@ POUR_JUMP = 0.6
 CARRY_SPACING = 0.01              # m between the way-points of the upright carry
 CARRY_TURN = math.radians(5)      # rad about the vertical between them at most
 CARRY_JUMP = 0.5                  # rad in any joint between way-points: more is a branch flip
+CARRY_HIGHER = (0.0, 0.05, 0.10, 0.15)   # m higher the carry's free joint move may start
 # The planned tilt runs open-loop only this far (no liquid leaves yet); from here the pour is
 # servoed on the container's measured pose: a friction grip lets it turn in the hand, so
 # the lip drifts by centimetres, more than a narrow mouth forgives.
@@ -302,6 +303,31 @@ def _carry_over(tu: ToolUse, obj: str, tobj: str, start_pose, q_start):
         if motion.ok and above[2] > start[2] + 1e-3:
             motion = tu.arm.move_line(start, start_rot, speed=0.06, what="pour start")
         return motion
+    # Where the arm cannot draw that line: a free joint move above the start, from as high
+    # as its straight joint path needs to keep the arm and what it holds off everything
+    # (the target too: swept through, it is pushed away), then down in a line.
+    held_geoms = tu.prim.held_geoms()
+    carried = tu.arm.carried(tu.world.object_body(obj))
+    here, seed = tu.arm.tcp_pose(), q_start
+    for higher in CARRY_HIGHER:        # each height's joints from the last one's: one branch
+        q = tu.arm.solve_ik(above + [0, 0, higher], start_rot, q_start=seed, restarts=0)
+        if q is None or np.max(np.abs(q - seed)) > POUR_JUMP:
+            break
+        seed = q
+        up = tu.arm.plan_line(here[0] + [0, 0, higher], here[1]) if higher else [tu.arm.q]
+        if up is None or tu.arm.plan_line(start, start_rot, q) is None or \
+                not tu.arm.joint_path_clear(up[-1], q, ignore=held_geoms, carried=carried):
+            continue
+        if higher:
+            motion = tu.arm.move_line(here[0] + [0, 0, higher], here[1], speed=0.08,
+                                      what="lift clear")
+            if not motion.ok:
+                return motion
+        motion = tu.arm.move_joints(q, speed_scale=0.5)
+        if motion.ok:
+            motion = tu.arm.move_line(start, start_rot, speed=0.06, what="pour start")
+        return motion
+    # No clear way: the old straight joint move to the plan's start (the last resort).
     q = tu.arm.solve_ik(above, start_rot, q_start=q_start, restarts=0)
     if q is None or np.max(np.abs(q - q_start)) > POUR_JUMP:
         return tu.arm.move_joints(q_start, speed_scale=0.5)

@@ -559,6 +559,35 @@ def test_a_pour_follows_a_target_nudged_on_the_way(monkeypatch):
     assert liquids["mug"].inside(world, "bottle") >= PO.POUR_FRACTION * 12
 
 
+def test_a_carry_with_no_upright_line_moves_freely_only_where_that_is_clear(monkeypatch):
+    # The mug's pour into the bottle (seed 0) with no upright line to its start (the
+    # fallback: a free joint move) and the first straight joint path it checks refused
+    # (as where it would sweep the mug or the hand through the bottle): the free move
+    # starts 5 cm higher, on a path that is clear, and the pour still lands.
+    world, arm, _, use, liquids = held(("bottle", "mug"), "mug", seed=0, liquid={"mug": 12})
+    path_clear, move_joints = arm.joint_path_clear, arm.move_joints
+    state = {"refused_z": None, "free_from_z": []}
+    monkeypatch.setattr(PO, "_upright_path", lambda tu, pos, rot: None)
+
+    def clear(q_from, q_to, ignore=(), step=0.05, carried=None):
+        if carried is not None and state["refused_z"] is None:
+            state["refused_z"] = float(arm.tcp_pose()[0][2])    # checked from here
+            return False
+        return path_clear(q_from, q_to, ignore, step, carried)
+
+    def free(q_target, *args, **kwargs):
+        state["free_from_z"].append(float(arm.tcp_pose()[0][2]))
+        return move_joints(q_target, *args, **kwargs)
+    monkeypatch.setattr(arm, "joint_path_clear", clear)
+    monkeypatch.setattr(arm, "move_joints", free)
+    result = run(use, "pourWith", "mug", "containingPart", ("bottle", "containingPart"))
+    assert state["refused_z"] is not None and len(state["free_from_z"]) == 1
+    assert state["free_from_z"][0] == pytest.approx(state["refused_z"] + PO.CARRY_HIGHER[1],
+                                                    abs=0.01)
+    assert result.success, result.reason
+    assert liquids["mug"].inside(world, "bottle") >= PO.POUR_FRACTION * 12
+
+
 def test_pour_into_a_cup_at_the_far_corner_starts_nearer_to_it():
     # Set back beside a cup at the far corner of the staging region, the bowl's pour would
     # start out of the arm's reach (every heading); it starts nearer, clear of the cup's
