@@ -327,7 +327,7 @@ def _carry_over(tu: ToolUse, obj: str, tobj: str, start_pose, q_start):
         if motion.ok:
             motion = tu.arm.move_line(start, start_rot, speed=0.06, what="pour start")
         return motion
-    # No clear way: the old straight joint move to the plan's start (the last resort).
+    # No clear way found: the straight joint move above the start, unchecked (last resort).
     q = tu.arm.solve_ik(above, start_rot, q_start=q_start, restarts=0)
     if q is None or np.max(np.abs(q - q_start)) > POUR_JUMP:
         return tu.arm.move_joints(q_start, speed_scale=0.5)
