@@ -73,7 +73,7 @@ class Motion:
 class Carried:
     """A free body held rigidly in the hand: its pose against the TCP's, to move it along
     when a joint path is checked in the scratch state."""
-    geoms: frozenset
+    mine: np.ndarray                # ngeom booleans: which geoms are its own
     qposadr: int                    # its free joint's (x, y, z, qw, qx, qy, qz)
     offset: np.ndarray              # body origin in the TCP frame
     turn: np.ndarray                # 3×3 body rotation in the TCP frame
@@ -83,9 +83,9 @@ class Carried:
         joint = int(model.body_jntadr[body])
         if joint < 0 or model.jnt_type[joint] != mujoco.mjtJoint.mjJNT_FREE:
             raise RobotError(f"body {model.body(body).name!r} has no free joint to carry")
-        geoms = frozenset(g for g in range(model.ngeom) if model.geom_bodyid[g] == body)
+        mine = model.geom_bodyid == body
         pos, rot = data.xpos[body], data.xmat[body].reshape(3, 3)
-        return cls(geoms, int(model.jnt_qposadr[joint]), tcp_rot.T @ (pos - tcp_pos),
+        return cls(mine, int(model.jnt_qposadr[joint]), tcp_rot.T @ (pos - tcp_pos),
                    tcp_rot.T @ rot)
 
     def place(self, d, tcp_pos, tcp_rot) -> None:
@@ -99,7 +99,7 @@ class Carried:
         """Whether the body penetrates any geom but the robot's, its own and ``ignore``."""
         if not len(g):
             return False
-        mine = np.isin(g, list(self.geoms))
+        mine = self.mine[g]
         one = mine[:, 0] ^ mine[:, 1]
         other = np.where(mine[:, 0], g[:, 1], g[:, 0])
         free = ~is_robot[other] & ~np.isin(other, list(ignore))

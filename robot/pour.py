@@ -157,13 +157,12 @@ def _pour(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     # The held object and the hand (robot geoms near the TCP) at full tilt must clear
     # the target's top: what hangs below the lip (a mug's handle when it cannot tip
     # away from it) raises the pour.
-    tcp_now = tu.arm.tcp_pose()[0]
+    tcp0 = tu.arm.tcp_pose()        # the poses below are planned from the hand's pose now
     hand = [g for g in tu.arm.robot_geoms
-            if np.linalg.norm(tu.data.geom_xpos[g] - tcp_now) < POUR_HAND_REACH]
+            if np.linalg.norm(tu.data.geom_xpos[g] - tcp0[0]) < POUR_HAND_REACH]
     carried = tu.points(list(tu.world.body_geoms(obj)) + hand)
     target_top = float(tu.points(tu.world.body_geoms(tobj))[:, 2].max())
     base_goal = goal
-    tcp0 = tu.arm.tcp_pose()        # the poses below are planned from the hand's pose now
 
     def planned(top, option, lift, setback):
         """The attempt's way-points and their joints, or (None, why not), from the joints
@@ -308,30 +307,29 @@ def _carry_over(tu: ToolUse, obj: str, tobj: str, start_pose, q_start):
     # (the target too: swept through, it is pushed away), then down in a line.
     held_geoms = tu.prim.held_geoms()
     carried = tu.arm.carried(tu.world.object_body(obj))
-    here, seed = tu.arm.tcp_pose(), q_start
+    here, seed, q_above = tu.arm.tcp_pose(), q_start, None
     for higher in CARRY_HIGHER:        # each height's joints from the last one's: one branch
         q = tu.arm.solve_ik(above + [0, 0, higher], start_rot, q_start=seed, restarts=0)
         if q is None or np.max(np.abs(q - seed)) > POUR_JUMP:
             break
-        seed = q
+        seed, q_above = q, q_above if higher else q
         up = tu.arm.plan_line(here[0] + [0, 0, higher], here[1]) if higher else [tu.arm.q]
         if up is None or tu.arm.plan_line(start, start_rot, q) is None or \
                 not tu.arm.joint_path_clear(up[-1], q, ignore=held_geoms, carried=carried):
             continue
-        if higher:
-            motion = tu.arm.move_line(here[0] + [0, 0, higher], here[1], speed=0.08,
-                                      what="lift clear")
+        if higher:          # the line up just planned, at "lift clear"'s speed
+            motion = tu.arm.follow(up, tcp_speed=0.08, tcp_length=higher)
             if not motion.ok:
                 return motion
         motion = tu.arm.move_joints(q, speed_scale=0.5)
         if motion.ok:
             motion = tu.arm.move_line(start, start_rot, speed=0.06, what="pour start")
         return motion
-    # No clear way found: the straight joint move above the start, unchecked (last resort).
-    q = tu.arm.solve_ik(above, start_rot, q_start=q_start, restarts=0)
-    if q is None or np.max(np.abs(q - q_start)) > POUR_JUMP:
+    # No clear way found: the straight joint move above the start (its joints found at the
+    # first height above), unchecked: the last resort.
+    if q_above is None:
         return tu.arm.move_joints(q_start, speed_scale=0.5)
-    motion = tu.arm.move_joints(q, speed_scale=0.5)
+    motion = tu.arm.move_joints(q_above, speed_scale=0.5)
     if motion.ok and above[2] > start[2] + 1e-3:
         motion = tu.arm.move_line(start, start_rot, speed=0.06, what="pour start")
     return motion
