@@ -9,9 +9,10 @@ under its neck) is taken from the side. The hand arrives high over the pre-grasp
 goes down to it in a straight line, guarded.
 
 The check (SPEC §10): at least two of the three fingers touch the named part's geoms, the
-object rises by ≥ 90 % of the commanded lift, and slips < 5 mm relative to the hand over a
-1 s hold. No weld, no attachment: a grasp that closes on another part of the object than
-the named one is released and reported with what the fingers touch instead.
+object's centre of mass rises by ≥ 90 % of the commanded lift (taken from where the hand
+closed), and it slips < 5 mm relative to the hand over a 1 s hold. No weld, no attachment:
+a grasp that closes on another part of the object than the named one is released and
+reported with what the fingers touch instead.
 """
 from __future__ import annotations
 
@@ -30,6 +31,11 @@ LIFT = 0.10                # m commanded lift
 LIFT_FRACTION = 0.9
 SLIP_LIMIT = 0.005         # m over the hold
 TABLE_CLEARANCE = 0.003    # m left between fingertips and the table top
+# A grasp raised over a low neighbour of the part (a hammer's handle, 2.4 cm high, against
+# its 4 cm head): the half-closed fingertips pass this far over it, and at least this much
+# of the part must stay above them (the hammer's head leaves 1.3 cm).
+RAISED_CLEARANCE = 0.003   # m
+RAISED_CONTACT = 0.010     # m
 
 
 def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
@@ -69,7 +75,7 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
         # come in from the side.
         candidates = _side_grasps(p, geo)
     else:
-        centre, yaws = _grasp_placement(p, obj, part, geo, axis, centre, z)
+        centre, z, yaws = _grasp_placement(p, obj, part, geo, axis, centre, z)
         if geo.round:
             # Any yaw holds a round part: the two across its axis first, then turned by
             # 45° steps (another object beside it may stand in the open fingers' way).
@@ -133,9 +139,11 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
         extra = f" (touching {p.world.describe(wrong)} instead)" if wrong else ""
         return Result("grasp", False, f"{name}: only {on_part} finger(s) on {part}{extra}; "
                                       f"released")
-    start, _ = p.world.object_pose(obj)
-    motion = p.arm.move_line(target + [0, 0, lift], rot, speed=0.08, what="lift")
-    risen = p.world.object_pose(obj)[0][2] - start[2]
+    # From where the hand closed: one the table stopped short (above) lifts the full height.
+    start = p.world.centre_of_mass(obj)
+    closed_at = p.arm.tcp_pose()[0]
+    motion = p.arm.move_line(closed_at + [0, 0, lift], rot, speed=0.08, what="lift")
+    risen = p.world.centre_of_mass(obj)[2] - start[2]
     rel0 = p.relative_to_hand(obj)
     p.arm.wait(HOLD_TIME)
     slip = float(np.linalg.norm(p.relative_to_hand(obj) - rel0))
@@ -220,41 +228,62 @@ def _side_grasps(p, geo: P.PartGeometry):
 
 
 def _grasp_placement(p, obj, part, geo: P.PartGeometry, axis, centre, z):
-    """Shift along the part's axis and hand yaws, best first, that keep the fingers'
-    sweep clear of the object's other geoms.
+    """Shift along the part's axis, TCP height and hand yaws, best first, that keep the
+    fingers' sweep clear of the object's other geoms and on the part.
 
     In the hand's frame finger 1 closes from +y over x ∈ ±0.018 m and fingers 2 and 3
     from −y over |x| ∈ [0.012, 0.050] m. A point of the rest of the object collides when
     it lies in one of those sweeps (within 0.1 m across, in the fingertips' height band)
     and is not shielded by the part itself (outside the part's span across, or beyond
-    its ends along the axis). Candidates: shifts across the part's length × both yaws;
-    fewest collisions win, then the smaller shift.
+    its ends along the axis); a finger is on the part when points of the part lie in its
+    sweep. Candidates: shifts across the part's length × both yaws, at the height ``z``
+    and, where what collides is low beside the part (a hammer's handle against its head),
+    raised so that the half-closed fingertips pass ``RAISED_CLEARANCE`` over it with at
+    least ``RAISED_CONTACT`` of the part above them. Fewest collisions win, then the most
+    fingers on the part, then the height ``z``, then the smaller shift. Returns (TCP xy
+    centre, TCP z, yaws best first).
     """
     geoms = set(p.world.part_geoms(obj, part))
     rest = [g for g in p.world.body_geoms(obj) if g not in geoms]
     yaws = p.yaw_choices(axis)
     if not rest:
-        return centre, yaws
+        return centre, z, yaws
     lo, hi = geo.span(axis)
     lo_c, hi_c = geo.span(np.cross([0.0, 0.0, 1.0], axis))
     pts = P.points_of(p.model, p.data, rest) - centre
-    band = np.abs(pts[:, 2] - (z - centre[2]) + 0.005) < 0.035
-    pts = pts[band]
+    own = geo.points - centre
     shifts = sorted(set(np.round(np.linspace(lo + 0.01, hi - 0.01, 9), 4)) | {0.0},
                     key=abs) if hi - lo > 0.02 else [0.0]
+
+    def sweeps(rel, rot):
+        """Which of the three fingers' sweeps each point lies in."""
+        a, c = rel @ rot[:, 0], rel @ rot[:, 1]
+        return ((c > 0) & (c < 0.1) & (np.abs(a) < 0.018),
+                (c < 0) & (c > -0.1) & (a < -0.012) & (a > -0.050),
+                (c < 0) & (c > -0.1) & (a > 0.012) & (a < 0.050))
+
+    across = pts @ np.cross([0.0, 0.0, 1.0], axis)
+    shielded = (across > lo_c - 0.003) & (across < hi_c + 0.003) & \
+        (pts @ axis > lo) & (pts @ axis < hi)
     best = None
     for shift in shifts:
         for rot in yaws:
-            rel = pts - shift * axis
-            a, c = rel @ rot[:, 0], rel @ rot[:, 1]
-            shielded = (c > lo_c - 0.003) & (c < hi_c + 0.003) & \
-                (a + shift > lo) & (a + shift < hi)
-            f1 = (c > 0) & (c < 0.1) & (np.abs(a) < 0.018)
-            f23 = (c < 0) & (c > -0.1) & (np.abs(a) > 0.012) & (np.abs(a) < 0.050)
-            hits = int(np.sum((f1 | f23) & ~shielded))
-            key = (hits, abs(shift))
-            if best is None or key < best[0]:
-                best = (key, shift, rot)
-    _, shift, rot = best
+            hit = np.any(sweeps(pts - shift * axis, rot), axis=0) & ~shielded
+            on_part = sweeps(own - shift * axis, rot)
+            # (TCP z, the rest's points in the fingers' height band there)
+            heights = [(z, np.abs(pts[:, 2] - (z - centre[2]) + 0.005) < 0.035)]
+            low = hit & heights[0][1]
+            if np.any(low):
+                low_top = float(pts[low, 2].max())
+                tips = centre[2] + low_top + RAISED_CLEARANCE
+                if geo.top - tips >= RAISED_CONTACT:
+                    heights.append((tips + FINGER_REACH_BELOW, pts[:, 2] > low_top))
+            for k, (height, band) in enumerate(heights):
+                touching = own[:, 2] > height - FINGER_REACH_BELOW - centre[2]
+                fingers = sum(bool(np.any(f & touching)) for f in on_part)
+                key = (int(np.sum(hit & band)), -fingers, k, abs(shift))
+                if best is None or key < best[0]:
+                    best = (key, shift, height, rot)
+    _, shift, height, rot = best
     other = [r for r in yaws if r is not rot]
-    return centre + shift * axis, [rot] + other
+    return centre + shift * axis, height, [rot] + other

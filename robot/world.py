@@ -194,6 +194,12 @@ class World:
         body = self.object_body(obj)
         return self.data.xpos[body].copy(), self.data.xmat[body].reshape(3, 3).copy()
 
+    def centre_of_mass(self, obj: str) -> np.ndarray:
+        """The centre of mass of the object's body tree now (buttons included): what a lift
+        raises, wherever the object's frame sits (a hammer's frame is mid-footprint, 5.5 cm
+        from the head it may be held by)."""
+        return self.data.subtree_com[self.object_body(obj)].copy()
+
     @property
     def table_geom(self) -> int:
         """The work table's top: the default place and the support under everything."""

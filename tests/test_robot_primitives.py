@@ -88,6 +88,27 @@ def test_a_bowl_whose_wall_faces_the_arm_square_on_is_held_without_slipping():
     assert math.degrees(math.atan2(x[1], x[0])) % step == pytest.approx(step / 2, abs=2.0)
 
 
+@pytest.mark.parametrize("pin", [(0.40, 0.20, 2.6), (0.30, 0.20, 0.6)])
+def test_a_hammer_held_by_its_head_closes_over_the_handle_and_rises_level(pin):
+    # The handle stands 2.4 cm high against the 4 cm head, at its middle: fingers that
+    # close beside it land on it, or, shifted along the head to miss it, leave one finger
+    # off the head's end, and the hammer turned 15-20° in the lift (at the first pin).
+    p = prims(("hammer",), 0, placements={"hammer": pin})
+    head = p.world.part_geoms("hammer", "poundingPart")
+    handle = p.world.part_geoms("hammer", "holdingPart")
+    handle_top = max(p.data.geom_xpos[g][2] + p.model.geom_size[g][2] for g in handle)
+    com0 = p.data.subtree_com[p.world.object_body("hammer")].copy()
+    r0 = p.world.object_pose("hammer")[1]
+    result = G.grasp(p, "hammer", "poundingPart")
+    assert result.success, result.reason
+    assert p.arm.fingers_touching(head) == 3
+    assert p.arm.fingers_touching(handle) == 0
+    assert p.arm.tcp_pose()[0][2] - W.FINGER_REACH_BELOW > handle_top     # tips over it
+    assert tilt_deg(r0, p.world.object_pose("hammer")[1]) < 5.0
+    risen = p.data.subtree_com[p.world.object_body("hammer")][2] - com0[2]
+    assert risen >= G.LIFT_FRACTION * G.LIFT
+
+
 def test_a_grasp_whose_open_hand_would_meet_another_object_takes_another_yaw(monkeypatch):
     p = prims(("can", "cup"), 0, placements={"can": (0.45, 0.0, 0.0), "cup": (0.45, 0.2, 0.0)})
     cup, can = set(p.world.body_geoms("cup")), set(p.world.body_geoms("can"))
