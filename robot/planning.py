@@ -21,9 +21,11 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Plan:
-    """Joint solutions, one per planned pose, or the reason the plan failed."""
+    """Joint solutions, one per planned pose, and the joint way-points of each planned line
+    (None for a line of no length), or the reason the plan failed."""
     joints: tuple = ()
     reason: str = ""
+    lines: tuple = ()
 
     @property
     def ok(self) -> bool:
@@ -50,14 +52,18 @@ def plan_poses(arm, poses, what: str, held=(), free=(0,), lines=()) -> Plan:
             return Plan(tuple(joints),
                         f"{what}: {name} at ({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}) puts "
                         f"the arm into {arm.world.describe(arm.collisions(q, held))}")
+    paths = []
     for i, j in lines:
         name, pos, rot = poses[j]
         if np.linalg.norm(np.asarray(pos) - np.asarray(poses[i][1])) < 1e-6:
+            paths.append(None)
             continue
-        if arm.plan_line(pos, rot, start_q=joints[i]) is None:
+        path = arm.plan_line(pos, rot, start_q=joints[i])
+        if path is None:
             return Plan(tuple(joints), f"{what}: {name} unreachable in a straight line from "
                                        f"the {poses[i][0]}")
-    return Plan(tuple(joints))
+        paths.append(path)
+    return Plan(tuple(joints), lines=tuple(paths))
 
 
 def plan_chain(arm, poses, what: str, jump: float = 1.2) -> Plan:

@@ -37,6 +37,11 @@ POUND_SPEED = 0.35                # m/s commanded
 # the spot is chosen so that the arm can draw that line, or the blow slows to a set-down
 # at its end; where no free spot allows 5 cm, 2 cm (the other stroke actions' depth)
 POUND_THROUGH = (0.05, 0.02)
+# A pounding spot is taken first where the planned blow's TCP is this much over
+# IMPACT_SPEED from 2 cm above the surface to 1 cm below it (the touch comes where the
+# tool's tilt and the table's give put it; the arm tracks the timed reference within 5 %).
+BLOW_MARGIN = 1.1
+BLOW_WINDOW = (0.02, 0.01)        # m above, below the surface
 SPOT_TRIES = 6                    # free spots the tool is brought down at, at most
 SPOT_PLANS = 24                   # free spots planned for it, at most
 # m: after the way down touched something else first, the spots this near the one tried are
@@ -93,21 +98,29 @@ class OnSurface(NamedTuple):
 
 
 def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target,
-               tilt: float, raise_by: float = 0.06, through: tuple[float, ...] = (0.02,)):
+               tilt: float, raise_by: float = 0.06, through: tuple[float, ...] = (0.02,),
+               suits=None):
     """Bring the held tool part, tilted ``tilt`` (its end down), above a free spot of the
     target and lower it until it touches: a spot where the arm can draw a line from
     ``raise_by`` + ``APPROACH_ABOVE`` above the surface to ``through[0]`` below it, or, where
-    no free spot allows that, to the next depth of ``through``. Returns (None,
-    :class:`OnSurface`) or (Result, None)."""
+    no free spot allows that, to the next depth of ``through``. ``suits(line, depth)`` may
+    judge that line further (its joint way-points): the reason a spot does not suit, or
+    ""; spots that suit are taken first, at every depth, and the rest only where none
+    does. Returns (None, :class:`OnSurface`) or (Result,
+    None)."""
     u, point = tool_frame(tu, obj, part)
     spots = free_spots(tu.world, obj, target)
     if not spots:
         return Result(action, False, f"{label}: no free spot on {tu.target_name(target)}"), None
     turn = rotation(np.cross([0.0, 0.0, 1.0], u), tilt)
     tcp0 = tu.arm.tcp_pose()     # where the tool's point was read: each spot's poses from it
-    for depth in through:
-        failed, frame, moved = _down_at_a_spot(tu, action, label, obj, part, target, spots,
-                                               point, turn, tcp0, raise_by, depth)
+    for judge in ((suits, None) if suits is not None else (None,)):
+        for depth in through:
+            failed, frame, moved = _down_at_a_spot(tu, action, label, obj, part, target,
+                                                   spots, point, turn, tcp0, raise_by, depth,
+                                                   judge)
+            if failed is None or moved:
+                break
         if failed is None or moved:
             break
     if frame is None:
@@ -116,7 +129,7 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
 
 
 def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point, turn, tcp0,
-                    raise_by: float, depth: float):
+                    raise_by: float, depth: float, suits=None):
     """The free spots, best first, until the tool comes down onto one: the line down to
     ``depth`` below the surface is checked from the planned pose above it, and a spot that
     proves out of reach as the arm goes (it stands a hair off the plan), or where something
@@ -141,6 +154,10 @@ def _down_at_a_spot(tu: ToolUse, action, label, obj, part, target, spots, point,
                           held=tu.prim.held_geoms(), free=(), lines=((0, 2),))
         if not plan.ok:
             reason = plan.reason
+            continue
+        unsuited = suits(plan.lines[0], depth) if suits else ""
+        if unsuited:
+            reason = f"{label}: {unsuited}"
             continue
         moved, tried = True, tried + 1
         # Carrying the tool: a held load leaves a residual joint error the guarded line
@@ -312,6 +329,21 @@ def _back_above(tu: ToolUse, tool, surface, offset, rot, lift: float) -> str:
     return ""
 
 
+def _blow_lands_fast(tu: ToolUse):
+    """A :func:`to_surface` judge for ``poundWith``: the blow from ``POUND_RAISE`` over the
+    spot, timed as :meth:`robot.control.Arm.move_line` will time it, is at ≥ ``BLOW_MARGIN``
+    × ``IMPACT_SPEED`` everywhere within ``BLOW_WINDOW`` of the surface (near the arm's base
+    the joints' limits cap the TCP's speed: blows landed at 0.11–0.13 m/s there)."""
+    def suits(line, depth) -> str:
+        length = POUND_RAISE + depth
+        speed = min(tu.arm.line_speed_at(line, length, POUND_SPEED, (POUND_RAISE + d) / length)
+                    for d in np.arange(-BLOW_WINDOW[0], BLOW_WINDOW[1] + 1e-9, 0.005))
+        if speed < BLOW_MARGIN * IMPACT_SPEED:
+            return f"a blow there would land at {speed:.2f} m/s"
+        return ""
+    return suits
+
+
 def _blow_path(tu: ToolUse, raised, blow_to, rot, q_rest):
     """The joint path of the way up from ``q_rest`` (where the tool rested on the surface)
     backwards, on to ``blow_to``, or None: from the raised pose the straight line's IK can
@@ -328,7 +360,8 @@ def pound_with(tu: ToolUse, obj: str, part: str, target) -> Result:
     """Strike the target (the table by default) ``BLOWS`` times with the held part."""
     label, failed, frame = _held_onto_surface(tu, "poundWith", obj, part, target,
                                               raise_by=POUND_RAISE - APPROACH_ABOVE,
-                                              through=POUND_THROUGH)
+                                              through=POUND_THROUGH,
+                                              suits=_blow_lands_fast(tu))
     if failed:
         return failed
     rot, contact, through = frame.rot, frame.contact, frame.through

@@ -72,6 +72,17 @@ class PathTiming:
         self.duration = float(self._trajectory.duration)
         self.path_limits = tuple(bound)
 
+    def speed_at(self, s: float) -> float:
+        """The path speed ṡ where the motion reaches arc length ``s`` (s rises
+        monotonically from rest to rest, so its time is found by bisection)."""
+        if self.length <= 0.0:
+            return 0.0
+        goal, lo, hi = s, 0.0, self.duration
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self._trajectory.at_time(mid)[0][0] < goal else (lo, mid)
+        return float(self._trajectory.at_time(0.5 * (lo + hi))[1][0])
+
     def sample(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Joint position, velocity and acceleration at time ``t`` (at rest on the goal
         after the end; the acceleration is the path's, ``d_k·s̈``)."""

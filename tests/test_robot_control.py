@@ -142,6 +142,35 @@ def test_straight_line_stays_on_the_line(arm):
     assert np.max(tcp_speed) < 0.1 * 1.15                # the commanded TCP speed
 
 
+@pytest.mark.parametrize("xy", [(0.50, -0.03), (0.25, 0.10)])
+def test_the_speed_a_line_will_reach_is_read_before_moving(arm, xy):
+    """A blow's line far from the base and one near it (where the joints' limits cap the
+    TCP's speed): the speed predicted at each point of the line is what the timed reference's
+    own kinematics give there, and what the arm then moves at."""
+    rot = C.top_down((1.0, 0.0))
+    start, end = np.array([*xy, 0.90]), np.array([*xy, 0.76])
+    assert arm.move_to(start, rot).ok
+    line = arm.plan_line(end, rot)
+    length = float(np.linalg.norm(end - start))
+    timing = T.PathTiming(line, arm.limits, length, min(0.35, C.LINEAR_SPEED))
+    dt = arm.model.opt.timestep
+    ref = np.array([tcp_at(arm, timing.sample(t)[0])[0]
+                    for t in np.arange(0, timing.duration, dt)])
+    travelled = np.linalg.norm(ref - ref[0], axis=1)
+    ref_speed = np.linalg.norm(np.gradient(ref, dt, axis=0), axis=1)
+    for fraction in (0.3, 0.5, 0.65, 0.8):
+        i = int(np.argmin(np.abs(travelled - fraction * length)))
+        predicted = arm.line_speed_at(line, length, 0.35, fraction)
+        assert predicted == pytest.approx(ref_speed[i], rel=0.12), fraction
+    seen = []
+    arm.step_hooks.append(lambda: seen.append(arm.data.site_xpos[arm.tcp].copy()))
+    assert arm.move_line(end, rot, speed=0.35).ok
+    moved = np.linalg.norm(np.diff(np.array(seen), axis=0), axis=1) / dt
+    gone = np.linalg.norm(np.array(seen) - start, axis=1)[1:]
+    at = int(np.argmin(np.abs(gone - 0.65 * length)))
+    assert moved[at] == pytest.approx(arm.line_speed_at(line, length, 0.35, 0.65), rel=0.12)
+
+
 def test_guarded_move_stops_on_the_table(arm):
     rot = C.top_down((1.0, 0.0))
     assert arm.move_to(np.array([0.4, -0.2, 0.85]), rot).ok

@@ -262,6 +262,24 @@ def test_a_blow_is_aimed_through_the_surface_as_deep_as_the_arm_can_draw(monkeyp
     assert "impact speeds" in result.reason
 
 
+def test_a_spot_where_the_blow_would_land_slowly_is_passed_over(monkeypatch):
+    """A free spot near the arm's base put first: there the joints' limits cap the blow's
+    TCP speed under the impact speed (blows landed at 0.11 m/s). The spot is judged
+    on the timed plan before the arm goes, and the hammer strikes at another one, fast."""
+    world, arm, _, use, _ = held(("hammer",), "hammer", seed=0)
+    near_base = np.array([0.25, 0.10, world.table_top_z])
+    spots = ST.free_spots
+    monkeypatch.setattr(ST, "free_spots", lambda *a: [near_base] + list(spots(*a)))
+    head = list(world.part_geoms("hammer", "poundingPart"))
+    landed = []
+    arm.step_hooks.append(lambda: landed.append(world.data.geom_xpos[head, :2].mean(axis=0))
+                          if contacts.touching(world.data, head, [world.table_geom]) else None)
+    result = run(use, "poundWith", "hammer", "poundingPart", None)
+    assert result.success, result.reason
+    assert min(result.details["impact_speeds"]) >= ST.IMPACT_SPEED
+    assert landed and min(np.linalg.norm(x - near_base[:2]) for x in landed) > 0.05
+
+
 def test_a_slow_blow_is_no_pound(monkeypatch):
     monkeypatch.setattr(ST, "POUND_SPEED", 0.01)
     _, _, _, use, _ = held(("hammer",), "hammer", seed=0)
