@@ -34,8 +34,8 @@ SCOOP_MARGIN = 0.006              # m kept from the container's wall
 # pushed there jams onto the edge (2 mm short of the wall: 1/4 carried out, this: 7/10)
 SCOOP_PRESS = -0.007
 SCOOP_SWEEP = 0.015               # m of draw along the floor at the least
-# m above the rim the free (joint-space, unchecked on the way) move ends, before the
-# straight line down into the container
+# m above the rim the joint-space move ends (by way of home where its straight path would
+# touch the world), before the straight line down into the container
 SCOOP_ABOVE = 0.04
 SCOOP_ENTRY = 0.01                # m: it comes down the last this much on a 45° slant
 # Front-down tilt it is carried out at: what it holds rests against its front wall, and the
@@ -115,7 +115,8 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
     unplanned = None                         # why the first heading that did not plan failed
 
     def plans():
-        """The headings whose poses plan, in order: (tip_axis, poses, high)."""
+        """The headings whose poses plan, in order: (tip_axis, poses, high, the joints
+        above the container)."""
         for k in (0, 1, -1, 2, -2, 3, -3, 4):
             plan = heading_plan(k)
             if plan is not None:
@@ -160,7 +161,7 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         poses.append(("lift out", poses[-1][1] + [0, 0, depth + 0.06], poses[-1][2]))
         plan = plan_poses(tu.arm, poses, label, held=tu.prim.held_geoms(), free=())
         if plan.ok:
-            return tip_axis, poses, high
+            return tip_axis, poses, high, plan.joints[0]
         unplanned = unplanned or plan.reason
         return None
 
@@ -183,8 +184,11 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
     tu.arm.step_hooks.append(hook)
     try:
         motion, tip_axis = None, None
-        for tip_axis, poses, high in plans():
-            motion = tu.arm.move_to(poses[0][1], poses[0][2], what="above the container")
+        carried = tu.arm.carried(tu.world.object_body(obj))
+        for tip_axis, poses, high, q_above in plans():
+            # A straight joint move there can sweep the dipping scoop through the container
+            # (it pushed the bowl 4-6 cm): by way of home where it would touch.
+            motion = tu.arm.move_joints_clear(q_above, ignore=held, carried=carried)
             if not motion.ok:
                 break
             # The dip may have turned the scoop in the grip: the rest of the path is

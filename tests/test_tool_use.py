@@ -397,11 +397,28 @@ def test_scoop_into_the_bowl_carries_drops_out():
     assert liquids["bowl"].inside(world, "bowl") <= 12 - lifted.sum()
 
 
+def test_the_scoop_comes_above_the_bowl_without_pushing_it():
+    # Pinned as in an e2e trial where the straight joint move above the bowl swept the
+    # dipping scoop through it and pushed it 4 cm: the way round by home is taken.
+    world, arm, prims, use, _ = tools(("scoop", "bowl"), 0, liquid={"bowl": 12},
+                                      placements={"scoop": (0.5393, 0.2907, -0.0153),
+                                                  "bowl": (0.3783, 0.112, 2.0317)})
+    assert G.grasp(prims, "scoop", "holdingPart").success
+    bowl0 = world.object_pose("bowl")[0]
+    moved = []
+    arm.step_hooks.append(lambda: moved.append(
+        np.linalg.norm(world.object_pose("bowl")[0][:2] - bowl0[:2])))
+    result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    assert result.success, result.reason
+    assert max(moved) < 0.01
+
+
 def no_line_down(arm, monkeypatch, failing):
     """Make the scoop's straight line down into the container (its only line planned from
     where the arm stands, by ``move_line``) unplannable on the calls numbered in ``failing``;
-    return the TCP rotations the arm was sent above the container at."""
-    plan_line, move_to, calls, aboves = arm.plan_line, arm.move_to, [], []
+    return the TCP rotations the arm came above the container at (its joint moves with the
+    scoop held)."""
+    plan_line, move, calls, aboves = arm.plan_line, arm.move_joints_clear, [], []
 
     def line(pos, rot=None, start_q=None):
         if start_q is None:
@@ -410,12 +427,12 @@ def no_line_down(arm, monkeypatch, failing):
                 return None
         return plan_line(pos, rot, start_q)
 
-    def recorded(pos, rot=None, guard=None, what="target"):
-        if what == "above the container":
-            aboves.append(np.array(rot, float))
-        return move_to(pos, rot, guard, what)
+    def recorded(q, *args, **kwargs):
+        motion = move(q, *args, **kwargs)
+        aboves.append(arm.tcp_pose()[1])
+        return motion
     monkeypatch.setattr(arm, "plan_line", line)
-    monkeypatch.setattr(arm, "move_to", recorded)
+    monkeypatch.setattr(arm, "move_joints_clear", recorded)
     return aboves
 
 
@@ -442,9 +459,9 @@ def test_a_scoop_with_no_straight_line_down_on_any_heading_says_so(monkeypatch):
 
 
 def test_an_empty_scoop_is_drawn_through_again():
-    # Seed 17: the first pass pushes the drops to the bowl's wall and comes out empty;
-    # the second, headed for where they lie now, brings one out.
-    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=17, liquid={"bowl": 12})
+    # Seed 24: the first pass comes out empty; the second, headed for where the drops lie
+    # now, brings one out.
+    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=24, liquid={"bowl": 12})
     result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
     assert result.success, result.reason
     assert result.details["passes"] == 2 and result.reason.endswith("(pass 2)")
