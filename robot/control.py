@@ -389,23 +389,27 @@ class Arm:
             qs.append(q)
         return qs
 
-    def line_speed_at(self, points, tcp_length: float, speed: float, fraction: float) -> float:
-        """The TCP's speed (m/s) where a straight line planned as ``points`` (from
-        :meth:`plan_line`, ``tcp_length`` long) and followed at up to ``speed`` has covered
-        ``fraction`` of its length: what :meth:`move_line` will reach there, before moving.
-        The n way-points are evenly spaced along the line, so on the joint segment k that
-        holds that point the TCP moves L/n while the path moves |Δq_k|: its speed is
+    def line_speeds(self, points, tcp_length: float, speed: float, fractions) -> np.ndarray:
+        """The TCP's speed (m/s) at each of ``fractions`` of a straight line planned as
+        ``points`` (from :meth:`plan_line`, ``tcp_length`` long) and followed at up to
+        ``speed``: what :meth:`move_line` will reach there, read before moving. The n
+        way-points are evenly spaced along the line, so on the joint segment k that holds
+        a point the TCP moves L/n while the path moves |Δq_k|: its speed is
         ṡ · (L/n) / |Δq_k| (near the base a centimetre of the line takes more joint travel
         than the line's average)."""
         qs = np.asarray(points, float)
         steps = np.linalg.norm(np.diff(qs, axis=0), axis=1)
+        fractions = np.atleast_1d(np.asarray(fractions, float))
         if not len(steps) or steps.sum() <= 0.0:
-            return 0.0
+            return np.zeros(len(fractions))
         timing = T.PathTiming(qs, self.limits, tcp_length, min(speed, LINEAR_SPEED))
-        x = fraction * len(steps)
-        k = min(int(x), len(steps) - 1)
-        s = float(steps[:k].sum() + (x - k) * steps[k])
-        return timing.speed_at(s) * (tcp_length / len(steps)) / max(float(steps[k]), 1e-12)
+        cum = np.concatenate([[0.0], np.cumsum(steps)])
+        n, out = len(steps), []
+        for fraction in fractions:
+            k = min(max(int(fraction * n), 0), n - 1)
+            s = float(cum[k] + (fraction * n - k) * steps[k])
+            out.append(timing.speed_at(s) * (tcp_length / n) / max(float(steps[k]), 1e-12))
+        return np.array(out)
 
     def move_line(self, pos, rot=None, speed: float = LINEAR_SPEED,
                   guard: Callable[[], bool] | None = None, what: str = "target",

@@ -106,8 +106,7 @@ def to_surface(tu: ToolUse, action: str, label: str, obj: str, part: str, target
     no free spot allows that, to the next depth of ``through``. ``suits(line, depth)`` may
     judge that line further (its joint way-points): the reason a spot does not suit, or
     ""; spots that suit are taken first, at every depth, and the rest only where none
-    does. Returns (None, :class:`OnSurface`) or (Result,
-    None)."""
+    does. Returns (None, :class:`OnSurface`) or (Result, None)."""
     u, point = tool_frame(tu, obj, part)
     spots = free_spots(tu.world, obj, target)
     if not spots:
@@ -336,8 +335,9 @@ def _blow_lands_fast(tu: ToolUse):
     the joints' limits cap the TCP's speed: blows landed at 0.11–0.13 m/s there)."""
     def suits(line, depth) -> str:
         length = POUND_RAISE + depth
-        speed = min(tu.arm.line_speed_at(line, length, POUND_SPEED, (POUND_RAISE + d) / length)
-                    for d in np.arange(-BLOW_WINDOW[0], BLOW_WINDOW[1] + 1e-9, 0.005))
+        window = np.arange(-BLOW_WINDOW[0], BLOW_WINDOW[1] + 1e-9, 0.005)
+        speed = float(tu.arm.line_speeds(line, length, POUND_SPEED,
+                                         (POUND_RAISE + window) / length).min())
         if speed < BLOW_MARGIN * IMPACT_SPEED:
             return f"a blow there would land at {speed:.2f} m/s"
         return ""

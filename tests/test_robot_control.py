@@ -158,9 +158,9 @@ def test_the_speed_a_line_will_reach_is_read_before_moving(arm, xy):
                     for t in np.arange(0, timing.duration, dt)])
     travelled = np.linalg.norm(ref - ref[0], axis=1)
     ref_speed = np.linalg.norm(np.gradient(ref, dt, axis=0), axis=1)
-    for fraction in (0.3, 0.5, 0.65, 0.8):
+    fractions = (0.3, 0.5, 0.65, 0.8)
+    for fraction, predicted in zip(fractions, arm.line_speeds(line, length, 0.35, fractions)):
         i = int(np.argmin(np.abs(travelled - fraction * length)))
-        predicted = arm.line_speed_at(line, length, 0.35, fraction)
         assert predicted == pytest.approx(ref_speed[i], rel=0.12), fraction
     seen = []
     arm.step_hooks.append(lambda: seen.append(arm.data.site_xpos[arm.tcp].copy()))
@@ -168,7 +168,8 @@ def test_the_speed_a_line_will_reach_is_read_before_moving(arm, xy):
     moved = np.linalg.norm(np.diff(np.array(seen), axis=0), axis=1) / dt
     gone = np.linalg.norm(np.array(seen) - start, axis=1)[1:]
     at = int(np.argmin(np.abs(gone - 0.65 * length)))
-    assert moved[at] == pytest.approx(arm.line_speed_at(line, length, 0.35, 0.65), rel=0.12)
+    assert moved[at] == pytest.approx(arm.line_speeds(line, length, 0.35, [0.65])[0],
+                                      rel=0.12)
 
 
 def test_guarded_move_stops_on_the_table(arm):
