@@ -118,8 +118,8 @@ def test_a_bad_probability_expression_is_one_line(logic_copy, knife, capsys, lab
     assert [l for l in out.splitlines() if l.startswith(f"ot.pl:{line}: probability {label}")
             and PROBABILITIES[label] in l], out
     assert main(["rank", str(knife), "--logic", str(logic_copy)]) == 2
-    # One line from the command, no traceback; the capture is process-wide, and a thread an
-    # earlier test left running once wrote a line of its own into it.
+    # One line from the command, no traceback; the capture is process-wide, and in one full
+    # run a second line from elsewhere in the process (its source not found) appeared in it.
     err = capsys.readouterr().err.splitlines()
     [message] = [e for e in err if e.startswith("intent:")]
     assert not any(e.startswith("Traceback") for e in err), err
