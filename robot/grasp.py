@@ -265,14 +265,15 @@ def _grasp_placement(p, obj, part, geo: P.PartGeometry, axis, centre, z):
     across = pts @ np.cross([0.0, 0.0, 1.0], axis)
     shielded = (across > lo_c - 0.003) & (across < hi_c + 0.003) & \
         (pts @ axis > lo) & (pts @ axis < hi)
+    # the rest's points in the fingers' height band at the TCP height z
+    band_z = np.abs(pts[:, 2] - (z - centre[2]) + 0.005) < 0.035
     best = None
     for shift in shifts:
         for rot in yaws:
             hit = np.any(sweeps(pts - shift * axis, rot), axis=0) & ~shielded
             on_part = sweeps(own - shift * axis, rot)
-            # (TCP z, the rest's points in the fingers' height band there)
-            heights = [(z, np.abs(pts[:, 2] - (z - centre[2]) + 0.005) < 0.035)]
-            low = hit & heights[0][1]
+            heights = [(z, band_z)]       # (TCP z, the rest's points in the band there)
+            low = hit & band_z
             if np.any(low):
                 low_top = float(pts[low, 2].max())
                 tips = centre[2] + low_top + RAISED_CLEARANCE
