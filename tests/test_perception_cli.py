@@ -93,6 +93,7 @@ def test_train_perception_skip_network_retrains_only_the_verifier(tmp_path):
     assert (tmp_path / "model.pt").read_bytes() == before
     record = json.loads((tmp_path / "model.json").read_text())["training"]["spot_verifier"]
     assert record["candidates"] == summary["spot_verifier"]["candidates"]
+    assert record["command"].startswith("intent train-perception --n 6 --skip-network")
     assert record["replaced"] == json.loads(
         (DEFAULT_WEIGHTS / "model.json").read_text())["training"]["spot_verifier"]
     none = intent("train-perception", "--skip-network", "--skip-verifier", "--skip-second-look",

@@ -105,12 +105,12 @@ def run(args) -> int:
                                                 spot_core_px=synth.spot_core_px)
         verifier.save(out)
     summary = {"out": str(out)}
+    command = "intent " + shlex.join(sys.argv[1:])   # what made the weights, in their record
     if args.skip_network:
         if not args.skip_verifier:
-            _record(out, "spot_verifier", spot_summary)
+            _record(out, "spot_verifier", {**spot_summary, "command": command})
     else:
         say("training the segmentation network")
-        command = "intent " + shlex.join(sys.argv[1:])   # what made the weights, in their record
         summary.update(train(config, labels, data, out, synth=synth, progress=say,
                              extra={"spot_verifier": spot_summary, "command": command},
                              init=args.init))
