@@ -5,7 +5,9 @@ The way in: top-down, the hand across the part's long axis, shifted along it and
 other geoms; the TCP at the part's middle, or just under its top for a part wider than the
 open knuckles, never closer than 3 mm to the table. A part too wide for the open hand (a
 bowl) is pinched at the rim nearest the arm. A part covered from above (a bottle's body
-under its neck) is taken from the side. The hand arrives high over the pre-grasp point and
+under its neck) is taken from the side, and so is a part that no hand pointing down
+reaches (a mug's handle turned towards the arm, close to its base), there only where the
+open hand stays off the rest of the object. The hand arrives high over the pre-grasp point and
 goes down to it in a straight line, guarded.
 
 The check (SPEC §10): at least two of the three fingers touch the named part's geoms, the
@@ -70,6 +72,7 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
     z = max(table_z + FINGER_REACH_BELOW + TABLE_CLEARANCE, z)
     # A part low over another surface (a seat, a base plate) also keeps the tips clear.
     z = max(z, geo.bottom + FINGER_REACH_BELOW - 0.01)
+    fallback = range(0)
     if _covered_from_above(p, obj, part, geo, z + PALM_ABOVE_TCP):
         # Something of the object stands over the part (a bottle's neck over its body):
         # come in from the side.
@@ -83,6 +86,12 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
                 rotation([0.0, 0.0, 1.0], k * math.pi / 4) @ axis)]
         down = np.array([0.0, 0.0, -1.0])
         candidates = [(np.array([centre[0], centre[1], z]), rot, down) for rot in yaws]
+        # Close to the arm's base a hand pointing down may be out of the arm's reach (a
+        # mug's handle turned towards the arm): from the side, if no grasp from above is,
+        # and only where the open hand stays off the rest of the object.
+        side = _side_grasps(p, geo)
+        fallback = range(len(candidates), len(candidates) + len(side))
+        candidates += side
     plan = Plan(reason=f"{name}: no way to hold {part}")
     obj_top = float(P.points_of(p.model, p.data, p.world.body_geoms(obj))[:, 2].max())
     # The table and the world's own geoms: the fingertips may brush them in the last cm.
@@ -90,7 +99,7 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
                                         if p.model.geom_bodyid[g] == 0})
     # At the grasp pose the open hand may touch the object and the supports, nothing else.
     may_touch = set(p.world.body_geoms(obj)) | supports
-    for target, rot, approach in candidates:
+    for k, (target, rot, approach) in enumerate(candidates):
         pre = target - APPROACH * approach
         # A free joint-space move may sweep through the object: arrive high over the
         # pre-grasp point and go down to it in a straight line.
@@ -100,7 +109,8 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
         plan = plan_poses(p.arm, poses, name, held=p.held_geoms(), free=(0, 1),
                           lines=((0, 1), (1, 2), (2, 3)))
         if plan.ok:
-            blocking = p.arm.collisions(plan.joints[2], ignore=may_touch)
+            blocking = p.arm.collisions(plan.joints[2], ignore=(
+                set(geoms) | supports if k in fallback else may_touch))
             if not blocking:
                 break
             plan = Plan(reason=f"{name}: the open hand would meet "

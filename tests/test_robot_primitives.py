@@ -109,6 +109,20 @@ def test_a_hammer_held_by_its_head_closes_over_the_handle_and_rises_level(pin):
     assert risen >= G.LIFT_FRACTION * G.LIFT
 
 
+def test_a_mug_handle_turned_to_the_arm_near_its_base_is_taken_from_the_side():
+    # Pinned as on e2e trial 7109: the handle 19 cm in front of the base, where no hand
+    # pointing down reaches it. From the side, the open hand clear of the mug's body.
+    p = prims(("mug",), 0, placements={"mug": (0.256, -0.019, 2.39)})
+    handle = p.world.part_geoms("mug", "holdingPart")
+    body = p.world.part_geoms("mug", "containingPart")
+    result = G.grasp(p, "mug", "holdingPart")
+    assert result.success, result.reason
+    assert p.arm.fingers_touching(handle) >= 2
+    assert p.arm.fingers_touching(body) == 0
+    assert p.arm.tcp_pose()[1][:, 2][2] > -0.9          # the hand does not point down
+    assert result.details["risen"] >= G.LIFT_FRACTION * G.LIFT
+
+
 def test_a_grasp_whose_open_hand_would_meet_another_object_takes_another_yaw(monkeypatch):
     p = prims(("can", "cup"), 0, placements={"can": (0.45, 0.0, 0.0), "cup": (0.45, 0.2, 0.0)})
     cup, can = set(p.world.body_geoms("cup")), set(p.world.body_geoms("can"))

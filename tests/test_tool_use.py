@@ -663,6 +663,22 @@ def test_insert_turns_a_knife_held_lying_tip_down_into_the_cup():
     assert prims.held == ("knife", "holdingPart")
 
 
+def test_a_hammer_turned_tip_down_for_the_mug_stays_in_the_hand():
+    # Pinned as on e2e trial 7109: held by its handle, the hammer is turned handle down,
+    # its head above the grip, on the way above the mug; at the joints' full speed the
+    # turn threw it out of the friction grip.
+    world, arm, prims, use, _ = tools(("mug", "hammer", "bowl", "remote"), 7109,
+                                      placements={"mug": (0.256, -0.019, 2.39),
+                                                  "hammer": (0.431, 0.186, 0.85),
+                                                  "bowl": (0.388, -0.255, 0.94),
+                                                  "remote": (0.563, -0.305, 2.88)})
+    assert G.grasp(prims, "hammer", "holdingPart").success
+    result = run(use, "insertInTo", "hammer", None, ("mug", "containingPart"))
+    assert result.success, result.reason
+    assert prims.held == ("hammer", "holdingPart")
+    assert arm.fingers_touching(world.part_geoms("hammer", "holdingPart")) >= 2
+
+
 def test_a_carried_object_moves_with_the_hand_in_the_joint_path_check():
     # The can held: at the joints now the check's copy of it sits where it is; turned by
     # the base joint it stays put against the TCP. A bottle moved to where the can would
