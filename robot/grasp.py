@@ -7,8 +7,8 @@ open knuckles, never closer than 3 mm to the table. A part too wide for the open
 bowl) is pinched at the rim nearest the arm. A part covered from above (a bottle's body
 under its neck) is taken from the side, and so is a part that no hand pointing down
 reaches (a mug's handle turned towards the arm, close to its base), there only where the
-open hand stays off the rest of the object. The hand arrives high over the pre-grasp point and
-goes down to it in a straight line, guarded.
+open hand stays off the rest of the object. The hand arrives high over the pre-grasp point
+and goes down to it in a straight line, guarded.
 
 The check (SPEC §10): at least two of the three fingers touch the named part's geoms, the
 object's centre of mass rises by ≥ 90 % of the commanded lift (taken from where the hand
@@ -72,11 +72,10 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
     z = max(table_z + FINGER_REACH_BELOW + TABLE_CLEARANCE, z)
     # A part low over another surface (a seat, a base plate) also keeps the tips clear.
     z = max(z, geo.bottom + FINGER_REACH_BELOW - 0.01)
-    fallback = range(0)
     if _covered_from_above(p, obj, part, geo, z + PALM_ABOVE_TCP):
         # Something of the object stands over the part (a bottle's neck over its body):
         # come in from the side.
-        candidates = _side_grasps(p, geo)
+        candidates = [(*c, False) for c in _side_grasps(p, geo)]
     else:
         centre, z, yaws = _grasp_placement(p, obj, part, geo, axis, centre, z)
         if geo.round:
@@ -85,21 +84,21 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
             yaws = list(yaws) + [r for k in (1, -1, 2) for r in p.yaw_choices(
                 rotation([0.0, 0.0, 1.0], k * math.pi / 4) @ axis)]
         down = np.array([0.0, 0.0, -1.0])
-        candidates = [(np.array([centre[0], centre[1], z]), rot, down) for rot in yaws]
+        candidates = [(np.array([centre[0], centre[1], z]), rot, down, False) for rot in yaws]
         # Close to the arm's base a hand pointing down may be out of the arm's reach (a
         # mug's handle turned towards the arm): from the side, if no grasp from above is,
         # and only where the open hand stays off the rest of the object.
-        side = _side_grasps(p, geo)
-        fallback = range(len(candidates), len(candidates) + len(side))
-        candidates += side
+        candidates += [(*c, True) for c in _side_grasps(p, geo)]
     plan = Plan(reason=f"{name}: no way to hold {part}")
     obj_top = float(P.points_of(p.model, p.data, p.world.body_geoms(obj))[:, 2].max())
     # The table and the world's own geoms: the fingertips may brush them in the last cm.
     supports = {p.world.table_geom} | ({int(g) for g in range(p.model.ngeom)
                                         if p.model.geom_bodyid[g] == 0})
-    # At the grasp pose the open hand may touch the object and the supports, nothing else.
+    # At the grasp pose the open hand may touch the object and the supports, nothing else;
+    # a grasp from the side in place of one from above, only the part and the supports.
     may_touch = set(p.world.body_geoms(obj)) | supports
-    for k, (target, rot, approach) in enumerate(candidates):
+    touch_part_only = set(geoms) | supports
+    for target, rot, approach, part_only in candidates:
         pre = target - APPROACH * approach
         # A free joint-space move may sweep through the object: arrive high over the
         # pre-grasp point and go down to it in a straight line.
@@ -110,7 +109,7 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
                           lines=((0, 1), (1, 2), (2, 3)))
         if plan.ok:
             blocking = p.arm.collisions(plan.joints[2], ignore=(
-                set(geoms) | supports if k in fallback else may_touch))
+                touch_part_only if part_only else may_touch))
             if not blocking:
                 break
             plan = Plan(reason=f"{name}: the open hand would meet "
