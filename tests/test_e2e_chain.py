@@ -75,6 +75,23 @@ def test_the_command_runs_the_shipped_perception_on_a_row(tmp_path):
     assert record["pointings"] >= 1 and record["timing_s"]["perception_s"] > 0
 
 
+@needs_weights
+def test_the_scoop_beside_the_switch_plate_is_selected_where_the_user_points():
+    # e2e trial 7208 of scoop grasp: a dim spot on the small blue scoop, the switch plate's
+    # bright corner beside it. A verifier trained on random views only took the corner for
+    # the spot at all three pointings (the switch, then nothing twice).
+    from robot.world import available_objects
+    reasoner = Reasoner()
+    rb, catalogue = reasoner.rulebase, available_objects()
+    row = check_row(("scoop",), "grasp", rb, catalogue, reasoner, "test")
+    report = evaluate([row], Setting(trials=1, seed=7208, execute=False), rb, catalogue,
+                      progress=False)
+    (record,) = report["records"]["scoop:grasp"]
+    assert "switch" in record["others"]
+    assert record["shown"] == [[["scoop"]]], record["shown"]
+    assert record["success"], record["reason"]
+
+
 def test_bad_options_are_one_line_errors(tmp_path):
     for args, named in ((["--trials", "0"], "--trials 0"),
                         (["--rows", str(tmp_path / "none.csv")], "none.csv"),
