@@ -24,8 +24,8 @@ into false ties.  Exact ties are broken uniformly at random by the caller's seed
 
 How a probability becomes an interval is the evidence policy's job
 (:mod:`intent.reasoning.policy`): the paper's point intervals, discounted sources, or the
-yielding policy, under which the rule base's affordances give way to the user's answers and
-the group's candidates share one frame (their intervals come from the plausibility
+yielding and shared policies, under which the rule base's affordances give way to the user's
+answers and the group's candidates share one frame (their intervals come from the plausibility
 transform on it). The choices are written down in ``docs/reasoning.md`` and ``docs/ds.md``.
 
 This module knows no object, part, task or action name: every name comes from the rule
@@ -110,8 +110,8 @@ class Evidence(NamedTuple):
 class FusedCandidate:
     """A fusion-rule instance with its evidence, its [Bel, Pl] and its confidence.
 
-    ``share`` is the yielding policy's plausibility transform P(c) on the group's frame
-    (None under the other policies, where the antecedent itself meets the rule).
+    ``share`` is the yielding (or shared) policy's plausibility transform P(c) on the group's
+    frame (None under the other policies, where the antecedent itself meets the rule).
 
     (Not frozen: a frozen dataclass's ``__init__`` costs several µs, paid per candidate on
     every warm re-rank; treat it as read-only.)
@@ -256,9 +256,10 @@ def _evidence(instance, objects: Mapping, marginals, policy: EvidencePolicy,
 
 
 def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float, s: float,
-                       user: UserEvidence, learned: frozenset) -> tuple | None:
-    """Yielding policy: detections; the learned habit (a point, or vacuous if none); the
-    rule base's OT prior and OA marginals at reliability ρ, each ⊕ the user's answers.
+                       user: UserEvidence, learned: frozenset, h: float = 1.0) -> tuple | None:
+    """Yielding and shared policies: detections; the learned habit at reliability ``h`` (1 − ρ
+    under ``shared``, a point under ``yielding``; vacuous if none); the rule base's OT prior
+    and OA marginals at reliability ρ, each ⊕ the user's answers.
 
     Returns ``(evidence, seen, choice_pl)``: ``seen`` the ⊗ of the detections as (Bel, Pl),
     ``choice_pl`` the product of the other antecedents' Pl (the candidate's contour on the
@@ -273,8 +274,8 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     key = (tuple(instance.objects), instance.task)
     p_task = marginals.tasks.get(key, 0.0)
     if key in learned:
-        evidence.append(Evidence("task", key, p_task, 1.0, user.feedbacks))
-        choice = p_task
+        evidence.append(Evidence("task", key, p_task, h, user.feedbacks))
+        choice = p_task if h >= 1.0 else 1.0 - h * (1.0 - p_task)  # Pl of [h·p, 1 − h(1 − p)]
     else:
         evidence.append(Evidence("task", key, p_task, 0.0))
         choice = 1.0
@@ -322,8 +323,8 @@ def fuse_all(instances: Sequence, scene, marginals, *,
     (group, task) pairs whose probability is a learned habit (not a class prior);
     ``feedback_counts`` gives the number of feedbacks per group, for the habit reliability.
 
-    Under the yielding policy the instances are the group's frame: ``priors`` are the
-    marginals without habits (the rule base's class priors), ``user`` what the user said
+    Under the yielding and shared policies the instances are the group's frame: ``priors``
+    are the marginals without habits (the rule base's class priors), ``user`` what the user said
     about the group (its feedbacks, accepted tasks and action preferences; without it the
     feedbacks come from ``feedback_counts`` and there are no answers), and each candidate's
     interval is the rule's ⊙ of its plausibility transform on that frame.
@@ -348,9 +349,10 @@ def fuse_all(instances: Sequence, scene, marginals, *,
         user = UserEvidence(feedbacks=int(feedback_counts.get(group, 0))) \
             if feedback_counts else NO_USER
     rho, s = policy.rule_base_reliability(user.feedbacks), policy.acceptance_strength
+    h = policy.habit_trust(user.feedbacks)
     applicable = []
     for inst in instances:
-        made = _yielding_evidence(inst, objects, marginals, priors, rho, s, user, learned)
+        made = _yielding_evidence(inst, objects, marginals, priors, rho, s, user, learned, h)
         if made is not None:
             applicable.append((inst, *made))
     # Which candidate the user means: Dempster's rule on the group's frame, whose contour is
@@ -375,8 +377,9 @@ def fuse(instance, scene, marginals, *, policy: EvidencePolicy | None = None,
          user: UserEvidence | None = None) -> FusedCandidate | None:
     """One candidate from one fusion-rule instance, or None if the scene lacks a part it needs.
 
-    The arguments are :func:`fuse_all`'s.  Under the yielding policy the frame is this one
-    candidate, so its share is 1: rank a group with :func:`rank_fused` / :func:`fuse_all`.
+    The arguments are :func:`fuse_all`'s.  Under the yielding and shared policies the frame
+    is this one candidate, so its share is 1: rank a group with :func:`rank_fused` /
+    :func:`fuse_all`.
     """
     fused = fuse_all([instance], scene, marginals, policy=policy,
                      feedback_counts=feedback_counts, learned=learned, mp_form=mp_form,

@@ -2,7 +2,7 @@ r"""Evidence policies: how the numbers of one ranking become belief intervals (S
 
 A fused candidate's antecedents (detections, the task, its part–actions) are binary
 propositions, each an interval [Bel, Pl]. :class:`EvidencePolicy` says how each number
-becomes one, and how the conjoined antecedents become the candidate's interval. Three
+becomes one, and how the conjoined antecedents become the candidate's interval. Four
 policies (``MODES``); the math and its sources are in ``docs/ds.md``.
 
 ``"point"`` — the paper's fixed-interval fusion: every probability p is [p, p]; the task is
@@ -32,6 +32,13 @@ product of the sources' contours, so candidate c gets the plausibility transform
 At the cold start (n = 0, no answers) P orders like the paper's fusion with the class
 priors; as n grows ρ → 0, every part–action the user confirmed has Pl → 1, and P orders
 like the learned habits.
+
+``"shared"`` — the yielding policy with the learned habit discounted too, by the reliability
+the rule base has lost: the habit's p becomes [(1 − ρ)p, 1 − (1 − ρ)(1 − p)].
+The two sources share one unit of trust, ρ(n) to the rule base and 1 − ρ(n) to what n
+answers taught the learner, so that a habit learned from a handful of answers only reorders
+what the affordances hold nearly equal, and after many the affordances only break the
+habit's ties.
 """
 from __future__ import annotations
 
@@ -43,7 +50,7 @@ from intent import ds
 from intent.errors import IntentError
 
 #: The policies, the paper's first.
-MODES = ("point", "reliability", "yielding")
+MODES = ("point", "reliability", "yielding", "shared")
 #: What ``EvidencePolicy()`` is.
 DEFAULT_MODE = "yielding"
 
@@ -76,9 +83,10 @@ class EvidencePolicy:
     ``prior_reliability``; a habit learned from n feedbacks
     ``r(n) = r_0 + (1 − r_0) · n / (n + habit_half_count)``.
 
-    ``yielding`` mode: the rule base's reliability ``κ / (κ + n)`` with κ =
+    ``yielding`` and ``shared`` modes: the rule base's reliability ``κ / (κ + n)`` with κ =
     ``affordance_half_count`` (halved after κ feedbacks of the group); ``acceptance_strength``
-    s: how many answers the ignorance of the imprecise Dirichlet model is worth.
+    s: how many answers the ignorance of the imprecise Dirichlet model is worth. ``shared``
+    gives the learned habit the rest, ``n / (κ + n)``.
     """
 
     mode: str = DEFAULT_MODE
@@ -115,14 +123,20 @@ class EvidencePolicy:
 
     @property
     def yields(self) -> bool:
-        """True for the policy whose candidates share the group's frame (``yielding``)."""
-        return self.mode == "yielding"
+        """True for the policies whose candidates share the group's frame (``yielding``,
+        ``shared``)."""
+        return self.mode in ("yielding", "shared")
 
     def habit_reliability(self, n_feedbacks: int) -> float:
         """r(n) for a task probability learned from ``n_feedbacks`` (r(0) = prior)."""
         r0 = self.prior_reliability
         n = max(0, int(n_feedbacks))
         return r0 + (1.0 - r0) * n / (n + self.habit_half_count)
+
+    def habit_trust(self, n_feedbacks: int) -> float:
+        """The learned habit's reliability on the group's frame: 1 − ρ(n) under ``shared``,
+        1 (a point) under ``yielding``."""
+        return 1.0 - self.rule_base_reliability(n_feedbacks) if self.mode == "shared" else 1.0
 
     def rule_base_reliability(self, n_feedbacks: int) -> float:
         """ρ(n) = κ / (κ + n): the yielding policy's trust in the rule base's affordances."""

@@ -23,9 +23,9 @@ def add_arguments(parser) -> None:
     from intent.reasoning.policy import DEFAULT_MODE, MODES as EVIDENCE_MODES
     parser.add_argument("--evidence", choices=EVIDENCE_MODES, default=DEFAULT_MODE,
                         help="fused mode's evidence policy: point (the paper's point "
-                             "intervals), reliability (discounted sources) or yielding (the "
-                             "rule base gives way to the user's answers; default) "
-                             "(docs/reasoning.md)")
+                             "intervals), reliability (discounted sources), yielding (the "
+                             "rule base gives way to the user's answers; default) or shared "
+                             "(yielding, the habit discounted too) (docs/reasoning.md)")
     parser.add_argument("--explain", action="store_true",
                         help="fused mode: print each candidate's rule, evidence intervals, "
                              "conjunction and result")

@@ -15,9 +15,9 @@ def add_arguments(parser) -> None:
     from intent.reasoning.policy import DEFAULT_MODE, MODES as EVIDENCE_MODES
     parser.add_argument("--evidence", choices=EVIDENCE_MODES, default=DEFAULT_MODE,
                         help="fused mode's evidence policy: point (the paper's point "
-                             "intervals), reliability (discounted sources) or yielding (the "
-                             "rule base gives way to the user's answers; default) "
-                             "(docs/reasoning.md)")
+                             "intervals), reliability (discounted sources), yielding (the "
+                             "rule base gives way to the user's answers; default) or shared "
+                             "(yielding, the habit discounted too) (docs/reasoning.md)")
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the tie-breaking RNG (default 0)")
 
