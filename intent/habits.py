@@ -11,7 +11,7 @@ learned values.
 
 Learners (the registry :data:`LEARNERS`, :func:`make_learner`):
 
-``"eq2"`` — :class:`Eq2Learner`, the paper's Eq. 2, the default:
+``"eq2"`` — :class:`Eq2Learner`, the paper's Eq. 2 (the experiments' E2):
 
 .. math::
    p \leftarrow (1-\alpha)\,p + \alpha\,\frac{\sum_{i=1}^{n} w_i F_i}{\sum_{i=1}^{n} w_i},
@@ -30,7 +30,14 @@ habits. The rule base's priors are the prior's mean, worth ``prior_strength`` fe
 
 With no feedback it ranks by the affordance priors (cold start); after n feedbacks the data
 weigh :math:`\sum c/(\sum c + s)`, which grows towards :math:`1/(1 + s(1-\lambda))` — the habits
-dominate once learned.
+dominate once learned. ``"dirichlet-mix"`` — :class:`DirichletMixtureLearner`: several such
+forgetting rates at once, mixed by how well each has predicted the user.
+
+``"changepoint"`` — :class:`ChangepointLearner`, the default: the same Dirichlet predictive
+without forgetting, over the records since the user's habits last changed, the change found
+by Bayesian online changepoint detection (Adams & MacKay 2007). A stable habit is learned
+from all of its records; a new one (another user of the chair, a new routine) takes over
+within a few records of the change.
 
 Every learner is serialisable (``to_dict`` / :meth:`Learner.from_dict`) so that a profile can
 hold it (:mod:`intent.profile`). Learners know no object or task names: they learn whatever
@@ -244,6 +251,14 @@ def _unit(value, what: str) -> float:
     return min(1.0, max(0.0, x))
 
 
+def _prior_mean(priors: Mapping[str, float]) -> dict[str, float]:
+    """π: the priors normalised to a distribution (uniform when they are all zero)."""
+    total = math.fsum(priors.values())
+    if total > 0:
+        return {t: p / total for t, p in priors.items()}
+    return {t: 1.0 / len(priors) for t in priors}
+
+
 class Eq2Learner(Learner):
     """The paper's Eq. 2 (module docstring): ``alpha`` the learning rate, ``initial`` the
     starting p of every task (a number, or ``"prior"`` for the rule base's prior), ``order``
@@ -366,10 +381,7 @@ class DirichletMixtureLearner(Learner):
 
     def _learn(self, group, priors, accepted):
         n_experts = len(self.decays)
-        total = math.fsum(priors.values())
-        # no usable prior (all zero): a uniform prior mean
-        mean = ({t: p / total for t, p in priors.items()} if total > 0
-                else {t: 1.0 / len(priors) for t in priors})
+        mean = _prior_mean(priors)
         if group in self._mean:
             # weigh the experts by the probability they gave the accepted task beforehand
             # the prediction made before this step: the old prior mean, new tasks from the new one
@@ -439,13 +451,133 @@ class DirichletLearner(DirichletMixtureLearner):
         return {"decay": self.decays[0], "prior_strength": self.prior_strength}
 
 
-#: name -> learner class; ``"eq2"`` (the paper's) is the default.
+class ChangepointLearner(Learner):
+    r"""Dirichlet counts since the user's habits last changed, the change found by Bayesian
+    online changepoint detection (module docstring, ``"changepoint"``).
+
+    The records of a group are segments, each drawn from its own categorical habit; a new
+    segment starts before any step with probability ``hazard`` H. Hypothesis r says the
+    current segment is the last r steps, with counts :math:`c_r`; its weight is
+    :math:`P(r \mid F_{1:t})` (Adams & MacKay 2007). After the user accepts task a:
+
+    .. math::
+       w_{r+1} \propto w_r\,(1-H)\,\frac{c_{r,a} + s\pi_a}{n_r + s},\qquad
+       w_{1} \propto H\,\pi_a \sum_r w_r,
+
+    and the learned habit is the mixture of the segments' Dirichlet predictives,
+    :math:`p_t = \sum_r w_r\,(c_{r,t} + s\pi_t)/(n_r + s)`, π the rule base's normalised
+    priors worth ``prior_strength`` s feedbacks. A stable habit is estimated from all of its
+    records (no forgetting); after a change of habits the weight moves to the segment that
+    began at the change within a few steps. Hypotheses below ``1e-9`` of the weight are
+    dropped, and of the rest the ``max_runs`` likeliest kept.
+    """
+
+    name = "changepoint"
+
+    def __init__(self, hazard: float = 0.002, prior_strength: float = 3.0,
+                 max_runs: int = 100):
+        super().__init__()
+        self.hazard = _unit(hazard, f"{self.name} hazard")
+        try:
+            self.prior_strength = float(prior_strength)
+        except (TypeError, ValueError):
+            self.prior_strength = float("nan")
+        if not (self.prior_strength > 0.0 and math.isfinite(self.prior_strength)):
+            raise IntentError(f"{self.name} prior_strength must be > 0, got {prior_strength!r}")
+        if not isinstance(max_runs, int) or isinstance(max_runs, bool) or max_runs < 1:
+            raise IntentError(f"{self.name} max_runs must be a count >= 1, got {max_runs!r}")
+        self.max_runs = max_runs
+        # group -> hypotheses [weight, {task: count}], the shortest segment first
+        self._runs: dict[Group, list[list]] = {}
+        self._mean: dict[Group, dict[str, float]] = {}
+
+    def options(self) -> dict:
+        return {"hazard": self.hazard, "prior_strength": self.prior_strength,
+                "max_runs": self.max_runs}
+
+    def _predictive(self, counts: Mapping[str, float], task: str, mean) -> float:
+        s = self.prior_strength
+        n = math.fsum(counts.values())
+        return (counts.get(task, 0.0) + s * mean.get(task, 0.0)) / (n + s)
+
+    def _learn(self, group, priors, accepted):
+        mean = _prior_mean(priors)
+        runs = self._runs.get(group)
+        if runs is None:
+            self._mean[group] = mean
+            self._runs[group] = [[1.0, {accepted: 1.0}]]
+            return
+        old = {**mean, **self._mean[group]}
+        h = self.hazard
+        grown = []
+        for w, counts in runs:
+            joint = w * self._predictive(counts, accepted, old)
+            c = dict(counts)
+            c[accepted] = c.get(accepted, 0.0) + 1.0
+            grown.append([joint * (1.0 - h), c])
+        fresh = [h * old.get(accepted, 0.0) * math.fsum(w for w, _ in runs), {accepted: 1.0}]
+        hypotheses = [fresh, *grown]
+        z = math.fsum(w for w, _ in hypotheses)
+        if not z > 0:                       # nothing predicted this task: start afresh
+            hypotheses, z = [[1.0, {accepted: 1.0}]], 1.0
+        kept = [[w / z, c] for w, c in hypotheses if w / z >= 1e-9]
+        if len(kept) > self.max_runs:       # the likeliest, still shortest first
+            top = sorted(range(len(kept)), key=lambda k: -kept[k][0])[: self.max_runs]
+            kept = [kept[k] for k in sorted(top)]
+        z = math.fsum(w for w, _ in kept)
+        self._runs[group] = [[w / z, c] for w, c in kept]
+        self._mean[group] = mean
+
+    def probabilities(self, group) -> dict[str, float]:
+        group = as_group(group)
+        mean = self._mean.get(group)
+        if mean is None:
+            return {}
+        out = dict.fromkeys(mean, 0.0)
+        for w, counts in self._runs[group]:
+            for t in out:
+                out[t] += w * self._predictive(counts, t, mean)
+        return {t: min(1.0, p) for t, p in out.items()}
+
+    def segment_weights(self, group) -> tuple[tuple[int, float], ...]:
+        """``((length, weight), ...)`` of the segment hypotheses, shortest first."""
+        return tuple((round(math.fsum(c.values())), w)
+                     for w, c in self._runs.get(as_group(group), ()))
+
+    def _task_state(self, group):
+        return {t: {"mean": m} for t, m in self._mean.get(group, {}).items()}
+
+    def _group_state(self, group):
+        return {"runs": [[w, dict(c)] for w, c in self._runs.get(group, [])]}
+
+    def _load_state(self, group, g):
+        mean = {t: _unit(st["mean"], f"{t}.mean") for t, st in g["tasks"].items()}
+        runs = []
+        for w, counts in g["runs"]:
+            w = float(w)
+            if not 0.0 <= w <= 1.0:
+                raise ValueError(f"runs weights must be in [0, 1], got {w!r}")
+            c = {str(t): float(x) for t, x in counts.items()}
+            if any(t not in mean or not (x >= 0 and math.isfinite(x)) for t, x in c.items()):
+                raise ValueError("runs counts must be counts >= 0 of the group's tasks")
+            runs.append([w, c])
+        if not runs or len(runs) > self.max_runs:
+            raise ValueError(f"runs must be 1 to {self.max_runs} hypotheses")
+        self._runs[group], self._mean[group] = runs, mean
+
+
+#: name -> learner class.
 LEARNERS: dict[str, type[Learner]] = {
     "eq2": Eq2Learner,
     "dirichlet": DirichletLearner,
     "dirichlet-mix": DirichletMixtureLearner,
+    "changepoint": ChangepointLearner,
 }
-DEFAULT_LEARNER = "eq2"
+#: The learner a new profile or Reasoner gets (chosen on the experiments' development seeds,
+#: docs/habits.md).
+DEFAULT_LEARNER = "changepoint"
+#: The paper's learner (Eq. 2): the experiments' E2 and the habit figures run on it.
+PAPER_LEARNER = "eq2"
 
 
 def make_learner(name: str = DEFAULT_LEARNER, **options) -> Learner:

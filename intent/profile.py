@@ -78,7 +78,8 @@ class Profile:
     # --- opening ------------------------------------------------------------------------
     @classmethod
     def open(cls, path, learner: Learner | None = None, *, lock_timeout: float = 5.0) -> "Profile":
-        """Load the profile at ``path``, or create it (with ``learner``, default Eq. 2).
+        """Load the profile at ``path``, or create it (with ``learner``, default
+        :data:`intent.habits.DEFAULT_LEARNER`).
 
         ``learner`` only chooses the learner of a new profile; for an existing one it must be
         of the same name and options as the stored one (else :class:`ProfileError`), and the

@@ -65,7 +65,7 @@ class Reasoner:
     below which the best candidate is "unsure"; ``mp_form`` the modus-ponens form (one of
     ``intent.ds.MODUS_PONENS_FORMS``, default the material implication without
     renormalisation).  ``learner`` replaces the profile's
-    learner (or the default Eq. 2 learner when there is no profile).
+    learner (or the default learner of :mod:`intent.habits` when there is no profile).
 
     One Reasoner may be shared by several threads (e.g. ROS callbacks): every method that
     touches the engine, the cache or the learner runs under one lock (:func:`_serialised`),
@@ -296,7 +296,7 @@ class Reasoner:
 
 
 def _default_learner():
-    """The default habit learner of :mod:`intent.habits` (the paper's Eq. 2)."""
+    """The default habit learner of :mod:`intent.habits` (a new profile's)."""
     from intent.habits import make_learner
     return make_learner()
 

@@ -93,10 +93,17 @@ def test_full_run_shows_the_issue_claims(full_run):
         claims = rep[kind]["claims_hold"]
         assert claims["E3 <= 1.10 * E2"] == claims["E3 < E1"] == 3, kind
         assert claims["E2 <= 1.15 * oracle"] == 3, kind
-        # the default E3 (yielding) never needs more than E2 once the habits are learned
+        # the default E3 (yielding, on the changepoint learner) needs no more than E2 once
+        # the habits are learned, on these seeds
         fusion = {c["claim"]: c for c in rep[kind]["fusion"]["claims"]}
         assert fusion["E3 <= E2 after full training (all subjects)"]["holds"] == 3, kind
         assert fusion["E3 <= E2 after 50"]["holds"] == 3, kind
+    # and it needs fewer than E2 while the single objects' habits are learned, on every seed
+    fusion = {c["claim"]: c for c in rep["single"]["fusion"]["claims"]}
+    assert fusion["E3 lived < E2 lived"]["holds"] == 3
+    # E3 runs on the default learner, E2 on the paper's Eq. 2; the fusion on Eq. 2 is beside it
+    assert "E3[eq2]" in ab["single"] and "E2[changepoint]" in ab["single"]
+    assert "E3[changepoint]" not in ab["single"] and "E2[eq2]" not in ab["single"]
     # the paper's fixed-interval fusion is kept beside it, and the comparisons are paired
     assert "E3[point]" in ab["single"] and "E3[point]" in rep["single"]["methods"]
     e3_e2 = rep["single"]["fusion"]["E3 - E2"]
@@ -114,7 +121,9 @@ def test_full_run_writes_every_figure_and_the_report(full_run):
         assert json.loads((out_dir / f"{part}.json").read_text()) == result[part]
     report = (out_dir / "report.md").read_text()
     assert "3.225" in report and "| E3 |" in report    # the paper's numbers beside ours
-    assert "| E3[point] | OT + OA + D-S, the paper's fixed intervals |" in report
+    assert "| E3[point] | OT + OA + D-S, the paper's fixed intervals on Eq. 2 |" in report
+    assert "| E3[eq2] | OT + OA + D-S, the yielding policy on Eq. 2 |" in report
+    assert "on the `changepoint` habit learner" in report
     assert "### The fusion against habits alone, paired per seed" in report
     # the generated subjects are written out and read back as records files
     assert sorted(p.name for p in (out_dir / "subjects").iterdir()) == [
@@ -169,13 +178,15 @@ def test_generated_subjects_read_back_from_csv_give_the_same_numbers(full_run, t
 
 def test_policy_chooses_e3_and_the_others_stay_beside_it(full_run, tmp_path):
     result, _ = full_run
-    out = intent("experiment", "ablation", "--policy", "point", "--json", "--out", tmp_path,
+    out = intent("experiment", "ablation", "--policy", "shared", "--json", "--out", tmp_path,
                  "--no-progress")
     assert out.returncode == 0, out.stderr
-    point = json.loads(out.stdout)
+    shared = json.loads(out.stdout)
     for kind in ("single", "multi"):
-        assert point[kind]["E3"] == result["ablation"][kind]["E3[point]"]
-        assert point[kind]["E3[yielding]"] == result["ablation"][kind]["E3"]
+        assert shared[kind]["E3"] == result["ablation"][kind]["E3[shared]"]
+        assert shared[kind]["E3[yielding]"] == result["ablation"][kind]["E3"]
+        # the paper's fusion stays on the paper's learner whichever policy E3 has
+        assert shared[kind]["E3[point]"] == result["ablation"][kind]["E3[point]"]
     bad = intent("experiment", "ablation", "--policy", "fuzzy", "--out", tmp_path)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1
-    assert "--policy fuzzy: expected one of point, reliability, yielding" in bad.stderr
+    assert "--policy fuzzy: expected one of point, reliability, yielding, shared" in bad.stderr

@@ -136,6 +136,33 @@ def test_e3_yielding_counts_after_training(kb, tiny):
     assert counts(Fused(), kb, tiny) == [{3, 4}, {1}]          # the default policy
 
 
+def test_e3_shared_discounts_the_habit_by_what_the_rule_base_lost(kb, tiny):
+    """The shared policy: the same Pl of the OT prior and OA marginals as the yielding
+    policy, the habit's p at reliability 1 − ρ (Pl = 1 − (1 − ρ)(1 − p)); the candidate's
+    share of the group's frame meets the [0.8, 1] rule: Bel = 0.8·share, Pl = 1, so its
+    direction is d = 2q − 1 with q = 1 / (2 − 0.8·share)."""
+    know = kb.group(KNIFE)
+    rho, s = 10 / 14, 2.0
+
+    def pl(p, k):
+        return 1 - rho * (1 - p) * (s / (k + s)) / (1 - rho * (1 - p) * k / (k + s))
+
+    state = tiny.states[4]
+    oa = know.marginals(None).actions
+    contour = {}
+    for inst in know.instances:
+        value = 1 - (1 - rho) * (1 - state.habits[inst.task])
+        value *= pl(know.priors[inst.task], state.counts.get(inst.task, 0))
+        for atom in inst.actions:
+            value *= pl(oa[atom], state.actions.get(atom, (0, 0))[0])
+        contour[inst.rule] = value
+    total = sum(contour.values())
+    expected = {rule: 2 / (2 - 0.8 * c / total) - 1 for rule, c in contour.items()}
+    assert Fused("shared").scores(know, state) == pytest.approx(expected)
+    # and it differs from the yielding policy's, which takes the habit as a point
+    assert Fused("yielding").scores(know, state) != pytest.approx(expected)
+
+
 def test_e1_counts(kb, tiny):
     # grasp holdingPart 0.95 ties with cutWith cuttingPart 0.95; both targets are 1st or 2nd.
     assert counts(ActionOnly(), kb, tiny) == [{1, 2}, {1, 2}]

@@ -6,8 +6,8 @@ from fractions import Fraction as F
 import pytest
 
 from intent.errors import IntentError
-from intent.habits import (LEARNERS, DirichletLearner, DirichletMixtureLearner, Eq2Learner,
-                           Learner, as_group, group_key, make_learner)
+from intent.habits import (LEARNERS, ChangepointLearner, DirichletLearner, DirichletMixtureLearner,
+                           Eq2Learner, Learner, as_group, group_key, make_learner)
 
 PRIORS = {"use": 0.9, "pass": 0.8, "grasp": 0.6}
 
@@ -108,6 +108,8 @@ def test_bad_updates_are_refused_and_change_nothing(name):
     ("eq2", {"alpha": 1.5}), ("eq2", {"order": "sideways"}), ("eq2", {"initial": "uniform"}),
     ("dirichlet", {"decay": -0.1}), ("dirichlet", {"prior_strength": 0}),
     ("dirichlet-mix", {"decays": []}), ("dirichlet-mix", {"share": 2}),
+    ("changepoint", {"hazard": 1.5}), ("changepoint", {"max_runs": 0}),
+    ("changepoint", {"prior_strength": -1}), ("changepoint", {"max_runs": 2.5}),
     ("eq2", {"beta": 1}), ("bandit", {}),
 ])
 def test_bad_learner_options_are_clear_errors(name, options):
@@ -119,6 +121,7 @@ def test_bad_learner_options_are_clear_errors(name, options):
 @pytest.mark.parametrize("name, options", [
     ("eq2", {}), ("eq2", {"order": "oldest-first", "initial": "prior", "alpha": 0.4}),
     ("dirichlet", {"decay": 0.9, "prior_strength": 2.0}), ("dirichlet-mix", {}),
+    ("changepoint", {}), ("changepoint", {"hazard": 0.2, "max_runs": 3}),
 ])
 def test_serialisation_round_trip_through_json(name, options):
     rng = random.Random(3)
@@ -148,6 +151,12 @@ def test_from_dict_names_the_bad_field():
                                                           "mean": 1.0}}, "weights": [1.0]}}
     with pytest.raises(IntentError, match=r"groups\.knife"):
         Learner.from_dict(d)
+    for runs in ([[1.5, {"use": 1}]], [[1.0, {"pour": 1}]], [[1.0, {"use": -1}]], []):
+        d = make_learner("changepoint").to_dict()
+        d["groups"] = {"knife": {"steps": 1, "tasks": {"use": {"history": "1", "mean": 1.0}},
+                                 "runs": runs}}
+        with pytest.raises(IntentError, match=r"groups\.knife"):
+            Learner.from_dict(d)
 
 
 def test_dirichlet_ranks_by_prior_then_by_counts():
@@ -178,3 +187,47 @@ def test_mixture_shifts_weight_to_fast_forgetting_after_a_change_of_habit():
     for task in ["use"] * 60 + ["pass"] * 6:
         eq2.update("mug", PRIORS, task)
     assert eq2.probabilities("mug")["pass"] < eq2.probabilities("mug")["use"]  # Eq. 2 lags
+
+
+def test_changepoint_two_steps_by_hand():
+    h = 0.1
+    learner = ChangepointLearner(hazard=h, prior_strength=1.0)
+    pi = {t: v / 2.3 for t, v in PRIORS.items()}
+    p = learner.update("knife", PRIORS, "use")
+    # one segment, {use: 1}: (c + s·π) / (N + s) with s = 1
+    assert p == pytest.approx({t: ((t == "use") + pi[t]) / 2 for t in PRIORS})
+    p = learner.update("knife", PRIORS, "grasp")
+    # the segment grows with probability (1 − H)·P(grasp | {use: 1}) = (1 − H)·π_g / 2; a
+    # new one starts at this step with probability H·π_g: weights 2H/(1 + H), (1 − H)/(1 + H)
+    w_new, w_old = 2 * h / (1 + h), (1 - h) / (1 + h)
+    (l1, w1), (l2, w2) = learner.segment_weights("knife")
+    assert (l1, l2) == (1, 2) and (w1, w2) == pytest.approx((w_new, w_old))
+    expected = {t: w_new * ((t == "grasp") + pi[t]) / 2
+                + w_old * ((t == "grasp") + (t == "use") + pi[t]) / 3 for t in PRIORS}
+    assert p == pytest.approx(expected)
+    assert sum(p.values()) == pytest.approx(1.0)
+
+
+def test_changepoint_follows_a_change_of_habit_and_keeps_a_stable_one():
+    learner, counts = ChangepointLearner(), DirichletLearner(decay=1.0)
+    for _ in range(60):
+        for l in (learner, counts):
+            l.update("mug", PRIORS, "use")
+    for _ in range(6):
+        for l in (learner, counts):
+            l.update("mug", PRIORS, "pass")
+    p = learner.probabilities("mug")
+    assert p["pass"] > p["use"]                               # the new habit leads
+    assert counts.probabilities("mug")["pass"] < counts.probabilities("mug")["use"]  # lags
+    length, weight = max(learner.segment_weights("mug"), key=lambda lw: lw[1])
+    assert length <= 7                                        # the segment began at the change
+    # a stable habit: no forgetting, the learned p is the frequency of all its records
+    rng = random.Random(5)
+    stable = ChangepointLearner()
+    seen = {t: 0 for t in PRIORS}
+    for _ in range(300):
+        task = rng.choices(list(PRIORS), weights=[0.6, 0.3, 0.1])[0]
+        seen[task] += 1
+        stable.update("knife", PRIORS, task)
+    p = stable.probabilities("knife")
+    assert all(abs(p[t] - seen[t] / 300) < 0.03 for t in PRIORS), (p, seen)

@@ -15,7 +15,8 @@ import pytest
 from intent.habits import make_learner
 
 LEARNERS = {"eq2": ("eq2", {}), "eq2 oldest-first": ("eq2", {"order": "oldest-first"}),
-            "dirichlet": ("dirichlet", {}), "dirichlet-mix": ("dirichlet-mix", {})}
+            "dirichlet": ("dirichlet", {}), "dirichlet-mix": ("dirichlet-mix", {}),
+            "changepoint": ("changepoint", {})}
 STEPS = (5, 15, 50)
 
 
@@ -70,15 +71,16 @@ def results():
     return out
 
 
-def test_the_mixture_follows_a_change_of_habit_much_faster_than_eq2(results):
-    eq2, mix = results["eq2"], results["dirichlet-mix"]
-    for k in (5, 15):
-        assert mix[("switch", k)] < eq2[("switch", k)] - 0.15
+def test_the_mixture_and_the_changepoint_learner_follow_a_change_of_habit_faster(results):
+    eq2 = results["eq2"]
+    for label in ("dirichlet-mix", "changepoint"):
+        for k in (5, 15):
+            assert results[label][("switch", k)] < eq2[("switch", k)] - 0.15, (label, k)
 
 
 def test_the_better_learners_are_no_worse_than_eq2_on_stable_habits(results):
     eq2 = results["eq2"]
-    for label in ("dirichlet", "dirichlet-mix"):
+    for label in ("dirichlet", "dirichlet-mix", "changepoint"):
         for k in STEPS:
             # 1200 records: the standard error of a mean is about 0.03
             assert results[label][("initial", k)] <= eq2[("initial", k)] + 0.06

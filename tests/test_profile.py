@@ -13,7 +13,7 @@ import time
 import pytest
 
 from intent.errors import IntentError, ProfileError
-from intent.habits import DirichletMixtureLearner, Eq2Learner, make_learner
+from intent.habits import DEFAULT_LEARNER, DirichletMixtureLearner, Eq2Learner, make_learner
 from intent.profile import FORMAT, VERSION, Profile
 
 PRIORS = {"use": 0.9, "pass": 0.8, "grasp": 0.6}
@@ -22,9 +22,10 @@ PRIORS = {"use": 0.9, "pass": 0.8, "grasp": 0.6}
 def test_open_creates_records_and_a_second_open_sees_it(tmp_path):
     path = tmp_path / "alice.json"
     profile = Profile.open(path)
-    assert path.exists() and profile.history == () and isinstance(profile.learner, Eq2Learner)
+    assert path.exists() and profile.history == () and profile.learner.name == DEFAULT_LEARNER
     p = profile.record("knife", PRIORS, "use")
-    assert p["use"] == pytest.approx(0.19)
+    # the default learner after one answer: one segment, its Dirichlet predictive (s = 3)
+    assert p["use"] == pytest.approx((1 + 3 * PRIORS["use"] / sum(PRIORS.values())) / 4)
     data = json.loads(path.read_text())
     assert data["format"] == FORMAT and data["version"] == VERSION
     again = Profile.open(path)
@@ -49,7 +50,7 @@ def test_replay_feeds_the_history_to_another_learner(tmp_path):
     profile = Profile.open(tmp_path / "c.json")
     for task in ["use", "use", "pass", "grasp", "use"]:
         profile.record("knife", PRIORS, task)
-    replayed = profile.replay(make_learner("eq2"))
+    replayed = profile.replay(make_learner())
     assert replayed.to_dict() == profile.learner.to_dict()
 
 
@@ -187,7 +188,7 @@ def test_two_writers_at_once_lose_nothing(tmp_path):
     assert len(tasks) == 2 * n and tasks.count("use") == n and tasks.count("pass") == n
     assert [r["step"] for r in profile.history] == list(range(1, 2 * n + 1))
     # the learner is exactly the replay of the interleaved history: no update was lost
-    assert profile.replay(make_learner("eq2")).to_dict() == profile.learner.to_dict()
+    assert profile.replay(make_learner()).to_dict() == profile.learner.to_dict()
     assert profile.revision == 2 * n + 1
 
 
@@ -255,7 +256,7 @@ def test_sigkill_during_writes_leaves_the_old_or_the_new_complete_profile(tmp_pa
         assert acks[-1] <= n <= acks[-1] + 1
         acknowledged = n
         assert [r["task"] for r in profile.history] == [expected_task(i) for i in range(n)]
-        assert profile.replay(make_learner("eq2")).to_dict() == profile.learner.to_dict()
+        assert profile.replay(make_learner()).to_dict() == profile.learner.to_dict()
     print(f"\n{KILL_TRIALS} kills, {kills_mid_save} inside a save, {acknowledged} steps on disk")
     assert acknowledged >= KILL_TRIALS
     assert kills_mid_save >= 1  # the test did hit writes in progress (about 1 kill in 4 does)
@@ -366,6 +367,26 @@ def test_a_version_1_profile_loads_untouched_and_ranks_exactly_as_before(tmp_pat
     for name, scene in expected["scenes"].items():
         # as that code ranked: one Reasoner per scene, fused then task (one RNG in turn)
         reasoner = Reasoner(profile=path, seed=0, policy="point")   # that code's policy
+        assert reasoner.rank(scene) == expected["ranks"][name]["fused"], name
+        assert reasoner.rank(scene, mode="task") == expected["ranks"][name]["task"], name
+    assert path.read_bytes() == raw                               # ranking writes nothing
+
+
+def test_a_profile_of_the_eq2_default_keeps_its_learner_and_ranks_as_before(tmp_path):
+    """tests/data/profile_v2_eq2.json was written by the code whose default learner was Eq. 2
+    (main ade0219), 15 answers over five groups; profile_v2_ranks.json holds what that code
+    ranked with it (one Reasoner(profile, seed=0) per scene, its default policy). A new
+    profile gets the changepoint learner; this one keeps its Eq. 2 and ranks as it did."""
+    from intent.reasoner import Reasoner
+    path = tmp_path / "old.json"
+    raw = open(os.path.join(DATA, "profile_v2_eq2.json"), "rb").read()
+    path.write_bytes(raw)
+    stored = json.loads(raw)
+    assert stored["version"] == 2 and stored["learner"]["name"] == "eq2" != DEFAULT_LEARNER
+    assert Profile.load(path).learner.to_dict() == stored["learner"]
+    expected = json.load(open(os.path.join(DATA, "profile_v2_ranks.json")))
+    for name, scene in expected["scenes"].items():
+        reasoner = Reasoner(profile=path, seed=0)                  # today's default policy
         assert reasoner.rank(scene) == expected["ranks"][name]["fused"], name
         assert reasoner.rank(scene, mode="task") == expected["ranks"][name]["task"], name
     assert path.read_bytes() == raw                               # ranking writes nothing

@@ -222,14 +222,14 @@ def test_a_lock_file_that_cannot_take_the_pid_still_locks(tmp_path, monkeypatch)
 
 
 def test_a_long_run_of_one_task_keeps_p_a_probability_and_the_profile_readable(tmp_path):
-    # 939 "use" in a row gave p = 1.0000000000000002, and the saved profile was refused
+    # 939 "use" in a row gave Eq. 2's p = 1.0000000000000002, and the saved profile was refused
     from intent.habits import Eq2Learner
     learner = Eq2Learner()
     for _ in range(1000):
         learner.update("knife", PRIORS, "use")
     assert learner.probabilities("knife")["use"] <= 1.0
     path = tmp_path / "me.json"
-    recorded(path, "use")
+    Profile.open(path, learner=Eq2Learner()).record("knife", PRIORS, "use")
     data = json.loads(path.read_text())
     data["learner"]["groups"]["knife"]["tasks"]["use"]["p"] = 1.0000000000000002
     path.write_text(json.dumps(data))

@@ -35,11 +35,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         choices=("recent-first", "oldest-first"),
                         help="Eq. 2's i = 1: the most recent or the oldest feedback")
     parser.add_argument("--learner", action="append", default=None, metavar="NAME",
-                        help="learners to compare with Eq. 2 (default: every registered)")
+                        help="learners to compare with Eq. 2 (default: every registered); "
+                             "E3 runs on the default learner in any case")
     parser.add_argument("--policy", default=None, metavar="NAME",
                         help="E3's evidence policy: point (the paper's), reliability, "
-                             "yielding (default: the reasoning's default); the others are "
-                             "reported as E3[NAME]")
+                             "yielding, shared (default: the reasoning's default); the "
+                             "others are reported as E3[NAME]")
     parser.add_argument("--replications", type=int, default=10,
                         help="seeds of the simulated subjects for the replications "
                              "(default: %(default)s)")

@@ -212,8 +212,8 @@ def ablation_figures(data: dict, out: Path) -> list[Path]:
                       for n in names}
             _bars(ax, ["test, after full training", "training records (lived)"], series,
                   errors, title)
-        fig.suptitle("Habit learners side by side (plain E2/E3 = Eq. 2, the default)",
-                     fontsize=10)
+        fig.suptitle("Habit learners side by side (plain E2 = Eq. 2, plain E3 = the "
+                     "default learner)", fontsize=10)
         written.append(_save(fig, out / "fig14_learners.png"))
     return written
 

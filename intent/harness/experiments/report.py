@@ -19,10 +19,11 @@ PAPER_TABLE_12 = {
 E3_VS_E2_TOLERANCE = 0.10
 E2_VS_ORACLE_TOLERANCE = 0.15
 
-ROWS = ("E1", "E2", "E3", "E3[point]", "oracle", "random", "frequency")
+ROWS = ("E1", "E2", "E3", "E3[eq2]", "E3[point]", "oracle", "random", "frequency")
 DESCRIPTIONS = {"E1": "OA only, no learning", "E2": "OT only (Eq. 2 habits)",
-                "E3": "OT + OA + D-S, the {policy} policy (ours)",
-                "E3[point]": "OT + OA + D-S, the paper's fixed intervals",
+                "E3": "OT + OA + D-S, the {policy} policy on the {learner} learner (ours)",
+                "E3[eq2]": "OT + OA + D-S, the {policy} policy on Eq. 2",
+                "E3[point]": "OT + OA + D-S, the paper's fixed intervals on Eq. 2",
                 "oracle": "true distribution (bound)",
                 "random": "random order", "frequency": "plain frequency counts"}
 
@@ -135,7 +136,9 @@ def render(results: dict, settings: dict) -> str:
              "feedback, initial p = 0.1.", "",
              f"E3 is the fused ranking under the `{settings.get('policy', 'yielding')}` "
              "evidence policy (the default: the rule base's affordances give way to the "
-             "user's answers, `docs/ds.md`); E3[point] is the paper's fixed-interval fusion.",
+             f"user's answers, `docs/ds.md`) on the `{settings.get('learner', 'eq2')}` habit "
+             "learner (a new profile's, `docs/habits.md`); E3[eq2] is the same fusion on the "
+             "paper's Eq. 2, E3[point] the paper's fixed-interval fusion on Eq. 2.",
              "", "## Ablation after full training (paper Table 12, Fig. 13)", "",
              "Mean ± std of the interactions per test record, pooled over the stream's "
              "subjects (each after its own full training); *lived*: the mean interactions "
@@ -147,7 +150,8 @@ def render(results: dict, settings: dict) -> str:
         if m not in ab["single"]:
             continue
         ps, pm = PAPER_TABLE_12["single"].get(m), PAPER_TABLE_12["multi"].get(m)
-        what = DESCRIPTIONS[m].format(policy=settings.get("policy", "yielding"))
+        what = DESCRIPTIONS[m].format(policy=settings.get("policy", "yielding"),
+                                      learner=settings.get("learner", "eq2"))
         lines.append(f"| {m} | {what} | {_ms(ab['single'][m])} | "
                      f"{'–' if ps is None else ps} | {_ms(ab['multi'].get(m))} | "
                      f"{'–' if pm is None else pm} | "
@@ -185,9 +189,9 @@ def render(results: dict, settings: dict) -> str:
 
     variants = [k for k in ab["single"] if "[" in k]
     lines += ["", "## Habit learners and evidence policies side by side", "",
-              "Eq. 2 (the paper's, the default) is E2 / E3; the other learners and the "
-              "other evidence policies of E3 are named in brackets. Same records, same "
-              "protocol, same seeds.", "",
+              "E2 runs on Eq. 2 (the paper's), E3 on the default learner; the other "
+              "learners and the other evidence policies of E3 are named in brackets. Same "
+              "records, same protocol, same seeds.", "",
               "| method | single | multi | lived, single | lived, multi |",
               "|---|---|---|---|---|"]
     for m in ["E2", "E3", *variants, "oracle"]:
@@ -255,10 +259,10 @@ def replications_section(rep: dict | None) -> list[str]:
     n = len(seeds)
     lines = ["", f"## Replications over {n} seeds of the simulated subjects", "",
              f"Seeds {seeds[0]}–{seeds[-1]}: declared for these figures before they were run "
-             "and used to choose nothing (the evidence policy's settings were chosen on "
-             "seeds 100–109). Each cell is the mean ± sd over seeds of the per-seed mean "
-             "interactions: test records after full training, and the training records as "
-             "the user lived them.", "",
+             "and used to choose nothing (the evidence policy's settings and the default "
+             "learner were chosen on seeds 100–119). Each cell is the mean ± sd over seeds "
+             "of the per-seed mean interactions: test records after full training, and the "
+             "training records as the user lived them.", "",
              "| method | single, test | single, lived | multi, test | multi, lived |",
              "|---|---|---|---|---|"]
     for m in rep["single"]["methods"]:
@@ -280,8 +284,8 @@ def replications_section(rep: dict | None) -> list[str]:
                 lines.append(f"| {m} | {kind} | "
                              + " | ".join(_ms(by_step[s]) for s in steps) + " |")
     lines += _fusion_section(rep, steps, n)
-    lines += ["", "Paired against the plain method (E2 or E3 on Eq. 2 and the default "
-              "policy; negative = fewer interactions; lower = seeds where the variant needed "
+    lines += ["", "Paired against the plain method (E2 on Eq. 2; E3 on the default learner "
+              "and policy; negative = fewer interactions; lower = seeds where the variant needed "
               "fewer):", "",
               "| variant | kind | Δ test | test lower | Δ lived | lived lower |",
               "|---|---|---|---|---|---|"]
@@ -390,7 +394,8 @@ def commentary(results: dict) -> list[str]:
                        "yielding policy discounts the rule base's affordances by κ/(κ + n) "
                        "as the group's feedbacks n grow, and every part-action the user "
                        "confirmed stops counting against its sequence, so the learned habits "
-                       "order what the user has shown." + cold)
+                       "order what the user has shown; the rest is the habit learner's (E3 "
+                       "and E3[eq2] differ only in it)." + cold)
     oracle = _mean(ab, "single", "oracle")
     e2 = _mean(ab, "single", "E2")
     if oracle is not None and e2 is not None:
