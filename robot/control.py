@@ -44,6 +44,12 @@ LINEAR_SPEED = 0.20        # m/s along Cartesian lines, at most
 JOINT_ACCEL = (2.0,) * 6   # rad/s²
 JOINT_JERK = (20.0,) * 6   # rad/s³
 WAYPOINT_SPACING = 0.01    # m between IK way-points of a line
+# A held object sits in a friction grip: a joint move that turns it fast throws it (a hammer
+# held by its handle and turned head up slid out at full speed and held, sliding 9 mm, at
+# 0.4; e2e world 7109). Carried moves that turn the hand more than CARRIED_TURN go at
+# CARRIED_TURN_SPEED of the joints' speeds.
+CARRIED_TURN = 0.5         # rad of the TCP's rotation along the move
+CARRIED_TURN_SPEED = 0.4   # fraction of JOINT_SPEED
 SETTLE_TOL = 0.003         # rad: servo considers the arm arrived
 SETTLE_TIME = 1.5          # s: longest wait for the arm to settle after a trajectory
 INTEGRAL_GAIN = 0.05       # per 10 ms of settling
@@ -57,6 +63,11 @@ TCP_SITE = W.TCP_SITE
 def wrap(angle: float) -> float:
     """Angle folded into (−π, π]."""
     return math.atan2(math.sin(angle), math.cos(angle))
+
+
+def rotation_angle(rot: np.ndarray) -> float:
+    """The angle (rad) of the 3×3 rotation ``rot``: arccos((tr R − 1) / 2)."""
+    return math.acos(float(np.clip((np.trace(rot) - 1.0) / 2.0, -1.0, 1.0)))
 
 
 @dataclass
@@ -269,15 +280,30 @@ class Arm:
         """:meth:`move_joints` to ``q_target``, by way of the home pose when the straight
         joint path would touch the world (other than ``ignore``) or fold the arm and both
         legs by home are clear; straight otherwise. ``carried``: the held object is checked
-        along the paths too (:meth:`joint_path_clear`); ``tolerance`` as for
+        along the paths too (:meth:`joint_path_clear`), and a path that turns the hand more
+        than ``CARRIED_TURN`` goes at ``CARRIED_TURN_SPEED`` at most; ``tolerance`` as for
         :meth:`move_joints`."""
         q_now = self.q
         home = self.nearest(q_now, W.HOME_QPOS)
         clear = functools.partial(self.joint_path_clear, ignore=ignore, carried=carried)
         if not clear(q_now, q_target) and clear(q_now, home) and clear(home, q_target):
-            return self.follow([q_now, home, self.nearest(home, q_target)], None, tolerance,
-                               speed_scale)
-        return self.move_joints(q_target, speed_scale=speed_scale, tolerance=tolerance)
+            points = [q_now, home, self.nearest(home, q_target)]
+        else:
+            points = [q_now, self.nearest(q_now, q_target)]
+        if carried is not None and self._turn_along(points) > CARRIED_TURN:
+            speed_scale = min(speed_scale, CARRIED_TURN_SPEED)
+        return self.follow(points, None, tolerance, speed_scale)
+
+    def _turn_along(self, points) -> float:
+        """The largest rotation (rad) of the TCP from the first of ``points`` to any other."""
+        rots = []
+        d = self._scratch
+        for q in points:
+            d.qpos[:] = self.data.qpos
+            d.qpos[self.qadr] = q
+            mujoco.mj_kinematics(self.model, d)
+            rots.append(d.site_xmat[self.tcp].reshape(3, 3).copy())
+        return max(rotation_angle(rots[0].T @ r) for r in rots[1:])
 
     def collides(self, q, ignore=()) -> bool:
         return bool(self.collisions(q, ignore))

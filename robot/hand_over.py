@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from robot import control as C
 from robot import parts as P
 from robot.primitives import Primitives, Result
 
@@ -83,8 +84,7 @@ def hand_over(p: Primitives) -> Result:
         v = rest_c[:2] - p.arm.tcp_pose()[0][:2]
         facing = float(v @ toward / max(np.linalg.norm(v), 1e-9))
     in_hand1 = p.arm.tcp_pose()[1].T @ p.world.object_pose(obj)[1]
-    turned_in_hand = math.degrees(math.acos(float(np.clip(
-        (np.trace(in_hand0.T @ in_hand1) - 1) / 2, -1, 1))))
+    turned_in_hand = math.degrees(C.rotation_angle(in_hand0.T @ in_hand1))
     details = {"fingers_on_part": on_part, "pose_error": reached, "facing": facing,
                "turned_in_hand_deg": turned_in_hand}
     if turned_in_hand > HANDOVER_TURN:

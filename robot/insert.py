@@ -7,9 +7,9 @@ the end farther from the grip first, as a person puts a spoon into a cup: lying,
 spans the opening and the fingers meet the rim before its tip is in.
 
 The arm goes to the pose above the opening by way of home when the straight joint path
-would sweep the hand through the target, at ``INSERT_TURN_SPEED`` of the joints' speeds
-(the move turns the held object), and aims once more from the tip and the target as
-they are then (a held tool's far end may have nudged the target on the way).
+would sweep the hand through the target (slowed, as every carried move that turns the held
+object, :data:`robot.control.CARRIED_TURN_SPEED`), and aims once more from the tip and the
+target as they are then (a held tool's far end may have nudged the target on the way).
 
 The check (SPEC §10): the tip ends inside the target's cavity, ≥ ``INSERT_DEPTH`` below its
 rim. A rim met on the way down is backed off and the tip shifted away from where it
@@ -39,10 +39,6 @@ TIP_BAND = 0.006
 # m: the height above the tip of the part of the object that goes into the opening (the
 # insertion depth, 3 cm at most, and room to spare); a hammer's head above it may be wide
 INSERT_BAND = 0.05
-# share of the joints' speed limits for the move to above the opening, which turns the held
-# object (a hammer tip down, its head above the grip): at full speed the turn threw a
-# hammer held by its handle out of the friction grip, at 0.4 it slid 9 mm and held
-INSERT_TURN_SPEED = 0.4
 # rad: turns about the vertical tried for an object inserted tip down (its wrist pose is
 # free about that axis; the arm reaches some and not others)
 INSERT_YAWS = (0.0, math.pi / 2, -math.pi / 2, math.pi, math.pi / 4, -math.pi / 4)
@@ -96,7 +92,6 @@ def insert_in_to(tu: ToolUse, obj: str, part: str | None, target) -> Result:
     # straight joint path would sweep the hand or what it holds through the target or
     # anything else (the target may be touched only on the way down), then straight down.
     motion = tu.arm.move_joints_clear(plan.joints[0], ignore=held,
-                                      speed_scale=INSERT_TURN_SPEED,
                                       carried=tu.arm.carried(tu.world.object_body(obj)))
     if motion.ok:
         motion = tu.arm.move_line(above_tcp, rot, speed=0.06, what="above the opening")

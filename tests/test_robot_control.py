@@ -212,3 +212,26 @@ def test_a_joint_path_that_folds_the_arm_onto_itself_is_not_clear(arm):
     assert arm.joint_path_clear(side_grasp, home) and arm.joint_path_clear(home, hand_over)
     # endless joints go the short way round
     assert np.all(np.abs(arm.nearest(side_grasp, hand_over) - side_grasp)[~arm.limited] <= math.pi)
+
+
+def test_a_carried_move_that_turns_the_hand_goes_slower():
+    # A held object in a friction grip is thrown by a fast turn: a carried joint move that
+    # turns the hand by more than CARRIED_TURN goes at CARRIED_TURN_SPEED; one that moves
+    # the hand 30 cm keeping its rotation, and any move with nothing carried, at full speed.
+    def peak(turn: float, carry: bool) -> float:
+        world = W.build_world(objects=("bottle",), seed=0)
+        arm = C.Arm(world)
+        pos, rot = arm.tcp_pose()
+        target = arm.solve_ik(pos + np.array([0.2, 0.2, -0.1]), rot)
+        target[5] += turn                                 # the wrist's last joint
+        carried = arm.carried(world.object_body("bottle")) if carry else None
+        fastest = []
+        arm.step_hooks.append(lambda: fastest.append(
+            float(np.max(np.abs(arm.data.qvel[arm.vadr]) / np.asarray(C.JOINT_SPEED)))))
+        assert arm.move_joints_clear(target, ignore=world.object_geoms("bottle"),
+                                     carried=carried).ok
+        return max(fastest)
+
+    assert peak(1.5, carry=True) <= C.CARRIED_TURN_SPEED * 1.1
+    assert peak(1.5, carry=False) > 0.8
+    assert peak(0.0, carry=True) > 0.8

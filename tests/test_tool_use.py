@@ -459,9 +459,9 @@ def test_a_scoop_with_no_straight_line_down_on_any_heading_says_so(monkeypatch):
 
 
 def test_an_empty_scoop_is_drawn_through_again():
-    # Seed 24: the first pass comes out empty; the second, headed for where the drops lie
+    # Seed 37: the first pass comes out empty; the second, headed for where the drops lie
     # now, brings one out.
-    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=24, liquid={"bowl": 12})
+    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=37, liquid={"bowl": 12})
     result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
     assert result.success, result.reason
     assert result.details["passes"] == 2 and result.reason.endswith("(pass 2)")
