@@ -11,7 +11,7 @@ learned values.
 
 Learners (the registry :data:`LEARNERS`, :func:`make_learner`):
 
-``"eq2"`` — :class:`Eq2Learner`, the paper's Eq. 2 (the experiments' E2):
+``"eq2"`` — :class:`Eq2Learner`, the paper's Eq. 2, the default (SPEC §5):
 
 .. math::
    p \leftarrow (1-\alpha)\,p + \alpha\,\frac{\sum_{i=1}^{n} w_i F_i}{\sum_{i=1}^{n} w_i},
@@ -33,7 +33,7 @@ weigh :math:`\sum c/(\sum c + s)`, which grows towards :math:`1/(1 + s(1-\lambda
 dominate once learned. ``"dirichlet-mix"`` — :class:`DirichletMixtureLearner`: several such
 forgetting rates at once, mixed by how well each has predicted the user.
 
-``"changepoint"`` — :class:`ChangepointLearner`, the default: the same Dirichlet predictive
+``"changepoint"`` — :class:`ChangepointLearner`: the same Dirichlet predictive
 without forgetting, over the records since the user's habits last changed, the change found
 by Bayesian online changepoint detection (Adams & MacKay 2007). A stable habit is learned
 from all of its records; a new one (another user of the chair, a new routine) takes over
@@ -573,9 +573,9 @@ LEARNERS: dict[str, type[Learner]] = {
     "dirichlet-mix": DirichletMixtureLearner,
     "changepoint": ChangepointLearner,
 }
-#: The learner a new profile or Reasoner gets (chosen on the experiments' development seeds,
-#: docs/habits.md).
-DEFAULT_LEARNER = "changepoint"
+#: The learner a new profile or Reasoner gets: Eq. 2, which reproduces the paper (SPEC §5);
+#: the others are named options (``make_learner("changepoint")``).
+DEFAULT_LEARNER = "eq2"
 #: The paper's learner (Eq. 2): the experiments' E2 and the habit figures run on it.
 PAPER_LEARNER = "eq2"
 

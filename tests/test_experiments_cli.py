@@ -93,17 +93,14 @@ def test_full_run_shows_the_issue_claims(full_run):
         claims = rep[kind]["claims_hold"]
         assert claims["E3 <= 1.10 * E2"] == claims["E3 < E1"] == 3, kind
         assert claims["E2 <= 1.15 * oracle"] == 3, kind
-        # the default E3 (yielding, on the changepoint learner) needs no more than E2 once
-        # the habits are learned, on these seeds
+        # the default E3 (yielding, on Eq. 2) needs no more than E2 once the habits are
+        # learned
         fusion = {c["claim"]: c for c in rep[kind]["fusion"]["claims"]}
         assert fusion["E3 <= E2 after full training (all subjects)"]["holds"] == 3, kind
         assert fusion["E3 <= E2 after 50"]["holds"] == 3, kind
-    # and it needs fewer than E2 while the single objects' habits are learned, on every seed
-    fusion = {c["claim"]: c for c in rep["single"]["fusion"]["claims"]}
-    assert fusion["E3 lived < E2 lived"]["holds"] == 3
-    # E3 runs on the default learner, E2 on the paper's Eq. 2; the fusion on Eq. 2 is beside it
-    assert "E3[eq2]" in ab["single"] and "E2[changepoint]" in ab["single"]
-    assert "E3[changepoint]" not in ab["single"] and "E2[eq2]" not in ab["single"]
+    # every learner with E2 and E3 on it, the default (Eq. 2) named plainly
+    assert "E3[changepoint]" in ab["single"] and "E2[changepoint]" in ab["single"]
+    assert "E3[eq2]" not in ab["single"] and "E2[eq2]" not in ab["single"]
     # the paper's fixed-interval fusion is kept beside it, and the comparisons are paired
     assert "E3[point]" in ab["single"] and "E3[point]" in rep["single"]["methods"]
     e3_e2 = rep["single"]["fusion"]["E3 - E2"]
@@ -122,8 +119,9 @@ def test_full_run_writes_every_figure_and_the_report(full_run):
     report = (out_dir / "report.md").read_text()
     assert "3.225" in report and "| E3 |" in report    # the paper's numbers beside ours
     assert "| E3[point] | OT + OA + D-S, the paper's fixed intervals on Eq. 2 |" in report
-    assert "| E3[eq2] | OT + OA + D-S, the yielding policy on Eq. 2 |" in report
-    assert "on the `changepoint` habit learner" in report
+    assert "| E3[changepoint] | OT + OA + D-S, the yielding policy on the changepoint learner |" \
+        in report
+    assert "on the `eq2` habit learner" in report
     assert "### The fusion against habits alone, paired per seed" in report
     # the generated subjects are written out and read back as records files
     assert sorted(p.name for p in (out_dir / "subjects").iterdir()) == [

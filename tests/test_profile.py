@@ -24,8 +24,7 @@ def test_open_creates_records_and_a_second_open_sees_it(tmp_path):
     profile = Profile.open(path)
     assert path.exists() and profile.history == () and profile.learner.name == DEFAULT_LEARNER
     p = profile.record("knife", PRIORS, "use")
-    # the default learner after one answer: one segment, its Dirichlet predictive (s = 3)
-    assert p["use"] == pytest.approx((1 + 3 * PRIORS["use"] / sum(PRIORS.values())) / 4)
+    assert p["use"] == pytest.approx(0.19)                   # Eq. 2: 0.9·0.1 + 0.1·1
     data = json.loads(path.read_text())
     assert data["format"] == FORMAT and data["version"] == VERSION
     again = Profile.open(path)
@@ -372,17 +371,17 @@ def test_a_version_1_profile_loads_untouched_and_ranks_exactly_as_before(tmp_pat
     assert path.read_bytes() == raw                               # ranking writes nothing
 
 
-def test_a_profile_of_the_eq2_default_keeps_its_learner_and_ranks_as_before(tmp_path):
-    """tests/data/profile_v2_eq2.json was written by the code whose default learner was Eq. 2
-    (main ade0219), 15 answers over five groups; profile_v2_ranks.json holds what that code
-    ranked with it (one Reasoner(profile, seed=0) per scene, its default policy). A new
-    profile gets the changepoint learner; this one keeps its Eq. 2 and ranks as it did."""
+def test_a_version_2_profile_of_the_code_before_keeps_its_learner_and_ranks_as_before(tmp_path):
+    """tests/data/profile_v2_eq2.json was written by the code before the changepoint learner
+    and the shared policy (main ade0219), 15 answers over five groups; profile_v2_ranks.json
+    holds what that code ranked with it (one Reasoner(profile, seed=0) per scene, its
+    default policy). It keeps its Eq. 2 learner and ranks exactly as it did."""
     from intent.reasoner import Reasoner
     path = tmp_path / "old.json"
     raw = open(os.path.join(DATA, "profile_v2_eq2.json"), "rb").read()
     path.write_bytes(raw)
     stored = json.loads(raw)
-    assert stored["version"] == 2 and stored["learner"]["name"] == "eq2" != DEFAULT_LEARNER
+    assert stored["version"] == 2 and stored["learner"]["name"] == "eq2" == DEFAULT_LEARNER
     assert Profile.load(path).learner.to_dict() == stored["learner"]
     expected = json.load(open(os.path.join(DATA, "profile_v2_ranks.json")))
     for name, scene in expected["scenes"].items():

@@ -19,10 +19,11 @@ PAPER_TABLE_12 = {
 E3_VS_E2_TOLERANCE = 0.10
 E2_VS_ORACLE_TOLERANCE = 0.15
 
-ROWS = ("E1", "E2", "E3", "E3[eq2]", "E3[point]", "oracle", "random", "frequency")
+ROWS = ("E1", "E2", "E3", "E3[changepoint]", "E3[point]", "oracle", "random", "frequency")
 DESCRIPTIONS = {"E1": "OA only, no learning", "E2": "OT only (Eq. 2 habits)",
                 "E3": "OT + OA + D-S, the {policy} policy on the {learner} learner (ours)",
-                "E3[eq2]": "OT + OA + D-S, the {policy} policy on Eq. 2",
+                "E3[changepoint]": "OT + OA + D-S, the {policy} policy on the changepoint "
+                                   "learner",
                 "E3[point]": "OT + OA + D-S, the paper's fixed intervals on Eq. 2",
                 "oracle": "true distribution (bound)",
                 "random": "random order", "frequency": "plain frequency counts"}
@@ -137,8 +138,8 @@ def render(results: dict, settings: dict) -> str:
              f"E3 is the fused ranking under the `{settings.get('policy', 'yielding')}` "
              "evidence policy (the default: the rule base's affordances give way to the "
              f"user's answers, `docs/ds.md`) on the `{settings.get('learner', 'eq2')}` habit "
-             "learner (a new profile's, `docs/habits.md`); E3[eq2] is the same fusion on the "
-             "paper's Eq. 2, E3[point] the paper's fixed-interval fusion on Eq. 2.",
+             "learner (a new profile's, `docs/habits.md`); E3[x] is the same fusion on the "
+             "habit learner x, E3[point] the paper's fixed-interval fusion on Eq. 2.",
              "", "## Ablation after full training (paper Table 12, Fig. 13)", "",
              "Mean ± std of the interactions per test record, pooled over the stream's "
              "subjects (each after its own full training); *lived*: the mean interactions "
@@ -394,8 +395,8 @@ def commentary(results: dict) -> list[str]:
                        "yielding policy discounts the rule base's affordances by κ/(κ + n) "
                        "as the group's feedbacks n grow, and every part-action the user "
                        "confirmed stops counting against its sequence, so the learned habits "
-                       "order what the user has shown; the rest is the habit learner's (E3 "
-                       "and E3[eq2] differ only in it)." + cold)
+                       "order what the user has shown; the rest is the habit learner's "
+                       "(E3[x] differs from E3 only in it)." + cold)
     oracle = _mean(ab, "single", "oracle")
     e2 = _mean(ab, "single", "E2")
     if oracle is not None and e2 is not None:

@@ -8,7 +8,7 @@ with the habit learner whose states it reads. The names are the report's rows:
   the reasoning's default evidence policy (or the run's ``--policy``) on the default habit
   learner of :mod:`intent.habits`, what a new profile gets;
 * ``E2[x]``, ``E3[x]`` — E2 or E3 on another learner ``x`` of :data:`intent.habits.LEARNERS`
-  (``E3[eq2]``: the fusion on the paper's learner), or ``eq2-<order>`` for Eq. 2 with the
+  (``E3[changepoint]``: the fusion on the changepoint learner), or ``eq2-<order>`` for Eq. 2 with the
   other weight order (SPEC §5: "report both");
 * ``E3[p]`` — E3 under another evidence policy ``p`` of :data:`intent.reasoning.policy.MODES`;
   ``E3[point]``, the paper's fixed-interval fusion, runs on the paper's learner: the paper's
