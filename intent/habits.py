@@ -251,6 +251,17 @@ def _unit(value, what: str) -> float:
     return min(1.0, max(0.0, x))
 
 
+def _strength(value, what: str) -> float:
+    """A Dirichlet prior's strength: a finite number > 0 (IntentError naming ``what``)."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not (x > 0.0 and math.isfinite(x)):
+        raise IntentError(f"{what} must be > 0, got {value!r}")
+    return x
+
+
 def _prior_mean(priors: Mapping[str, float]) -> dict[str, float]:
     """π: the priors normalised to a distribution (uniform when they are all zero)."""
     total = math.fsum(priors.values())
@@ -352,12 +363,7 @@ class DirichletMixtureLearner(Learner):
         if not decays:
             raise IntentError(f"{self.name} decays must not be empty")
         self.decays = tuple(_unit(d, f"{self.name} decay") for d in decays)
-        try:
-            self.prior_strength = float(prior_strength)
-        except (TypeError, ValueError):
-            self.prior_strength = float("nan")
-        if not (self.prior_strength > 0.0 and math.isfinite(self.prior_strength)):
-            raise IntentError(f"{self.name} prior_strength must be > 0, got {prior_strength!r}")
+        self.prior_strength = _strength(prior_strength, f"{self.name} prior_strength")
         self.share = _unit(share, f"{self.name} share")
         # group -> task -> one discounted count per expert
         self._counts: dict[Group, dict[str, list[float]]] = {}
@@ -478,12 +484,7 @@ class ChangepointLearner(Learner):
                  max_runs: int = 100):
         super().__init__()
         self.hazard = _unit(hazard, f"{self.name} hazard")
-        try:
-            self.prior_strength = float(prior_strength)
-        except (TypeError, ValueError):
-            self.prior_strength = float("nan")
-        if not (self.prior_strength > 0.0 and math.isfinite(self.prior_strength)):
-            raise IntentError(f"{self.name} prior_strength must be > 0, got {prior_strength!r}")
+        self.prior_strength = _strength(prior_strength, f"{self.name} prior_strength")
         if not isinstance(max_runs, int) or isinstance(max_runs, bool) or max_runs < 1:
             raise IntentError(f"{self.name} max_runs must be a count >= 1, got {max_runs!r}")
         self.max_runs = max_runs
@@ -495,9 +496,9 @@ class ChangepointLearner(Learner):
         return {"hazard": self.hazard, "prior_strength": self.prior_strength,
                 "max_runs": self.max_runs}
 
-    def _predictive(self, counts: Mapping[str, float], task: str, mean) -> float:
+    def _predictive(self, counts: Mapping[str, float], n: float, task: str, mean) -> float:
+        """P(task | the segment's counts, n of them) under the Dirichlet(s·π) prior."""
         s = self.prior_strength
-        n = math.fsum(counts.values())
         return (counts.get(task, 0.0) + s * mean.get(task, 0.0)) / (n + s)
 
     def _learn(self, group, priors, accepted):
@@ -511,7 +512,7 @@ class ChangepointLearner(Learner):
         h = self.hazard
         grown = []
         for w, counts in runs:
-            joint = w * self._predictive(counts, accepted, old)
+            joint = w * self._predictive(counts, math.fsum(counts.values()), accepted, old)
             c = dict(counts)
             c[accepted] = c.get(accepted, 0.0) + 1.0
             grown.append([joint * (1.0 - h), c])
@@ -535,8 +536,9 @@ class ChangepointLearner(Learner):
             return {}
         out = dict.fromkeys(mean, 0.0)
         for w, counts in self._runs[group]:
+            n = math.fsum(counts.values())
             for t in out:
-                out[t] += w * self._predictive(counts, t, mean)
+                out[t] += w * self._predictive(counts, n, t, mean)
         return {t: min(1.0, p) for t, p in out.items()}
 
     def segment_weights(self, group) -> tuple[tuple[int, float], ...]:
