@@ -578,8 +578,6 @@ LEARNERS: dict[str, type[Learner]] = {
 #: The learner a new profile or Reasoner gets: Eq. 2, which reproduces the paper (SPEC §5);
 #: the others are named options (``make_learner("changepoint")``).
 DEFAULT_LEARNER = "eq2"
-#: The paper's learner (Eq. 2): the experiments' E2 and the habit figures run on it.
-PAPER_LEARNER = "eq2"
 
 
 def make_learner(name: str = DEFAULT_LEARNER, **options) -> Learner:

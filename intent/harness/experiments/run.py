@@ -82,9 +82,9 @@ class Context:
     bar: Progress | None = None
 
     def runs(self, learner_name: str | None = None, **options) -> list[SubjectRun]:
-        """The stream learned by ``learner_name`` (default: the paper's learner; memoised:
+        """The stream learned by ``learner_name`` (default: the default learner; memoised:
         one training per learner)."""
-        learner_name = learner_name or compared.paper_learner()
+        learner_name = learner_name or compared.default_learner()
         learner = compared.build_learner(learner_name, self.config, **options)
         key = (learner_name, json.dumps(learner.options(), sort_keys=True))
         if key not in self._runs:
@@ -154,7 +154,7 @@ def habits_experiment(ctx: Context) -> dict:
         groups[format_group(group)] = {"single": len(group) == 1, "tasks": list(tasks),
                                        "p": series, "boundaries": boundaries[:-1],
                                        "truth": truth}
-    return {"experiment": "habits", "learner": compared.paper_learner(),
+    return {"experiment": "habits", "learner": compared.default_learner(),
             "alpha": ctx.config.alpha,
             "order": ctx.config.order, "subjects": [r.name for r in runs], "groups": groups}
 
@@ -226,7 +226,7 @@ def lr_experiment(ctx: Context, required: bool = True) -> dict:
     series, boundaries, interactions = {}, [], {}
     e2 = TaskOnly()
     for alpha in cfg.alphas:
-        runs = ctx.runs(compared.paper_learner(), alpha=alpha)
+        runs = ctx.runs(compared.default_learner(), alpha=alpha)
         p, bounds = [], []
         for run in runs:
             g = run.groups.get(group)
@@ -361,7 +361,7 @@ def describe(config: Config, ctx: Context) -> dict:
             "subjects": [s.name for s in ctx.stream], "seed": config.seed,
             "rounds": config.rounds, "test_size": config.test_size, "alpha": config.alpha,
             "order": config.order, "records_per_group": config.records_per_group,
-            "policy": compared.policy_names(config)[0], "learner": compared.fused_learner(),
+            "policy": compared.policy_names(config)[0], "learner": compared.default_learner(),
             "replications": config.replications,
             "replication_seeds": [] if config.records else replication_seeds(config)}
 
@@ -379,8 +379,7 @@ def _groups(runs: Sequence[SubjectRun]) -> list[tuple]:
 def _work(name: str, ctx: Context) -> int:
     """Training steps the run will do (one learner pass over the stream per learner)."""
     steps = sum(len(s.records) for s in ctx.stream)
-    # and Eq. 2's other order, and E3's learner if it is not among those compared
-    learners = len({*compared.learner_names(ctx.config), compared.fused_learner()}) + 1
+    learners = len(compared.learner_names(ctx.config)) + 1   # and Eq. 2's other order
     passes = {"habits": 1, "timesteps": learners, "lr": 1 + len(ctx.config.alphas),
               "ablation": learners}
     reps = 0 if ctx.config.records else max(1, ctx.config.replications)
