@@ -192,6 +192,15 @@ class Arm:
         return (self.data.site_xpos[self.tcp].copy(),
                 self.data.site_xmat[self.tcp].reshape(3, 3).copy())
 
+    def tcp_at(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """(position, 3×3 rotation) the TCP would have at joint angles ``q`` (scratch state;
+        the arm does not move)."""
+        d = self._scratch
+        d.qpos[:] = self.data.qpos
+        d.qpos[self.qadr] = q
+        mujoco.mj_kinematics(self.model, d)
+        return d.site_xpos[self.tcp].copy(), d.site_xmat[self.tcp].reshape(3, 3).copy()
+
     def step(self, n: int = 1) -> None:
         """Advance the physics ``n`` steps (the only place the simulation moves)."""
         start = time.perf_counter()
@@ -296,13 +305,7 @@ class Arm:
 
     def _turn_along(self, points) -> float:
         """The largest rotation (rad) of the TCP from the first of ``points`` to any other."""
-        rots = []
-        d = self._scratch
-        for q in points:
-            d.qpos[:] = self.data.qpos
-            d.qpos[self.qadr] = q
-            mujoco.mj_kinematics(self.model, d)
-            rots.append(d.site_xmat[self.tcp].reshape(3, 3).copy())
+        rots = [self.tcp_at(q)[1] for q in points]
         return max(rotation_angle(rots[0].T @ r) for r in rots[1:])
 
     def collides(self, q, ignore=()) -> bool:
@@ -401,10 +404,7 @@ class Arm:
     def plan_line(self, pos, rot=None, start_q=None):
         """IK way-points of a straight TCP line from here to ``pos``; None if unreachable."""
         start_q = self.q if start_q is None else np.asarray(start_q, float)
-        self._scratch.qpos[:] = self.data.qpos
-        self._scratch.qpos[self.qadr] = start_q
-        mujoco.mj_kinematics(self.model, self._scratch)
-        p0 = self._scratch.site_xpos[self.tcp].copy()
+        p0 = self.tcp_at(start_q)[0]
         pos = np.asarray(pos, float)
         n = max(1, int(math.ceil(np.linalg.norm(pos - p0) / WAYPOINT_SPACING)))
         qs, q = [start_q], start_q
