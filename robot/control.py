@@ -223,12 +223,16 @@ class Arm:
         return self.ik.solve(pos, rot, self.q if q_start is None else q_start, restarts,
                              self.allowed)
 
-    def _contacts_at(self, q, carried: "Carried | None" = None) -> tuple[np.ndarray, np.ndarray]:
+    def _contacts_at(self, q, carried: "Carried | None" = None,
+                     fingers: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(geom pairs, penetrating?) of the contacts at joint angles ``q`` (scratch state),
-        with the ``carried`` object moved along with the TCP."""
+        with the ``carried`` object moved along with the TCP and the finger joints at
+        ``fingers`` (rad; None: as they are)."""
         d = self._scratch
         d.qpos[:] = self.data.qpos
         d.qpos[self.qadr] = q
+        if fingers is not None:
+            d.qpos[self.finger_qadr] = fingers
         if carried is not None:
             mujoco.mj_kinematics(self.model, d)
             carried.place(d, d.site_xpos[self.tcp], d.site_xmat[self.tcp].reshape(3, 3))
@@ -268,7 +272,8 @@ class Arm:
         return bool(np.any(self._folded[g[:, 0], g[:, 1]])) if len(g) else False
 
     def joint_path_clear(self, q_from, q_to, ignore=(), step: float = 0.05,
-                         carried: "Carried | None" = None) -> bool:
+                         carried: "Carried | None" = None,
+                         fingers: float | None = None) -> bool:
         """Whether the straight joint path :meth:`move_joints` takes from ``q_from`` to
         ``q_to`` (the short way round the endless joints) keeps the arm off itself and off
         every world geom but ``ignore``, sampled every ``step`` rad of the largest joint;
@@ -277,7 +282,7 @@ class Arm:
         delta = self.nearest(q_from, q_to) - q_from
         n = max(1, int(math.ceil(np.max(np.abs(delta)) / step)))
         for k in range(1, n + 1):
-            g, hit = self._contacts_at(q_from + delta * k / n, carried)
+            g, hit = self._contacts_at(q_from + delta * k / n, carried, fingers)
             if self._folded_in(g) or self._collisions_in(g, hit, ignore) or \
                     (carried is not None and carried.hits(g, hit, self.is_robot, ignore)):
                 return False
@@ -293,15 +298,27 @@ class Arm:
         than ``CARRIED_TURN`` goes at ``CARRIED_TURN_SPEED`` at most; ``tolerance`` as for
         :meth:`move_joints`."""
         q_now = self.q
-        home = self.nearest(q_now, W.HOME_QPOS)
-        clear = functools.partial(self.joint_path_clear, ignore=ignore, carried=carried)
-        if not clear(q_now, q_target) and clear(q_now, home) and clear(home, q_target):
-            points = [q_now, home, self.nearest(home, q_target)]
-        else:
-            points = [q_now, self.nearest(q_now, q_target)]
+        points = self.clear_route(q_target, ignore, carried) or \
+            [q_now, self.nearest(q_now, q_target)]
         if carried is not None and self._turn_along(points) > CARRIED_TURN:
             speed_scale = min(speed_scale, CARRIED_TURN_SPEED)
         return self.follow(points, None, tolerance, speed_scale)
+
+    def clear_route(self, q_target, ignore=(), carried: "Carried | None" = None,
+                    fingers: float | None = None) -> list | None:
+        """The joint way-points from here to ``q_target`` that keep off the world (other
+        than ``ignore``) and off the arm itself — the straight joint path, else by way of
+        the home pose — or None when neither is clear (:meth:`joint_path_clear`;
+        ``fingers``: the finger joints the move will be made with, rad)."""
+        q_now = self.q
+        home = self.nearest(q_now, W.HOME_QPOS)
+        clear = functools.partial(self.joint_path_clear, ignore=ignore, carried=carried,
+                                  fingers=fingers)
+        if clear(q_now, q_target):
+            return [q_now, self.nearest(q_now, q_target)]
+        if clear(q_now, home) and clear(home, q_target):
+            return [q_now, home, self.nearest(home, q_target)]
+        return None
 
     def _turn_along(self, points) -> float:
         """The largest rotation (rad) of the TCP from the first of ``points`` to any other."""
@@ -439,10 +456,11 @@ class Arm:
 
     def move_line(self, pos, rot=None, speed: float = LINEAR_SPEED,
                   guard: Callable[[], bool] | None = None, what: str = "target",
-                  tolerance: float | None = None) -> Motion:
+                  tolerance: float | None = None, path=None) -> Motion:
         """Straight TCP line to ``pos`` at up to ``speed`` m/s; planned end to end before the
-        arm moves."""
-        qs = self.plan_line(pos, rot)
+        arm moves, or along ``path``, its joint way-points planned before (followed from
+        here: the first way-point is the arm's joints now)."""
+        qs = self.plan_line(pos, rot) if path is None else [self.q] + list(path[1:])
         if qs is None:
             return Motion(False, f"{what} unreachable in a straight line: "
                                  f"({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f})", unplanned=True)

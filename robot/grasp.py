@@ -27,7 +27,8 @@ from robot import control as C
 from robot import parts as P
 from robot.planning import Plan, plan_poses, rotation
 from robot.primitives import APPROACH, HOLD_TIME, Primitives, Result
-from robot.world import FINGER_REACH_BELOW, HAND_OPENING, KNUCKLE_GAP, PALM_ABOVE_TCP
+from robot.world import (FINGER_OPEN, FINGER_REACH_BELOW, HAND_OPENING, KNUCKLE_GAP,
+                         PALM_ABOVE_TCP)
 
 LIFT = 0.10                # m commanded lift
 LIFT_FRACTION = 0.9
@@ -98,6 +99,7 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
     # a grasp from the side in place of one from above, only the part and the supports.
     may_touch = set(p.world.body_geoms(obj)) | supports
     touch_part_only = set(geoms) | supports
+    chosen = swept = None
     for target, rot, approach, part_only in candidates:
         pre = target - APPROACH * approach
         # A free joint-space move may sweep through the object: arrive high over the
@@ -111,14 +113,25 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
             blocking = p.arm.collisions(plan.joints[2], ignore=(
                 touch_part_only if part_only else may_touch))
             if not blocking:
-                break
+                # A free joint move there that would sweep the hand through another
+                # object (it knocked a bottle over) gives way to the next candidate; if
+                # every candidate's would, the first is moved to all the same.
+                if p.arm.clear_route(plan.joints[0], fingers=FINGER_OPEN) is not None:
+                    chosen = (plan, target, rot, via, pre)
+                    break
+                swept = swept or (plan, target, rot, via, pre)
+                continue
             plan = Plan(reason=f"{name}: the open hand would meet "
                                f"{p.world.describe(blocking)} at the grasp pose")
-    if not plan.ok:
+    chosen = chosen or swept
+    if chosen is None:
         return Result("grasp", False, plan.reason)
+    plan, target, rot, via, pre = chosen
 
     p.arm.open_hand(0.3)
-    motion = p.arm.move_joints(plan.joints[0])        # the solution checked above
+    # The solution checked above, by way of home if the straight joint path there would
+    # sweep the open hand through another object (it knocked a bottle over on the way).
+    motion = p.arm.move_joints_clear(plan.joints[0])
     if motion.ok and np.linalg.norm(via - pre) > 1e-6:
         motion = p.arm.move_line(pre, rot, speed=0.1, what="pre-grasp")
     if not motion.ok:

@@ -38,7 +38,9 @@ def plan_poses(arm, poses, what: str, held=(), free=(0,), lines=()) -> Plan:
     Poses whose index is in ``free`` must also leave the arm out of contact with the world
     (an IK solution through the table is none), ``held`` (the geoms of what the hand
     carries) excepted; each ``(i, j)`` in ``lines`` must be a feasible straight TCP line
-    from pose i's solution to pose j.
+    to pose j from where the arm will be at pose i: the end of the planned line into pose i
+    if there is one (lines chained as (0, 1), (1, 2) are moved one after the other, and a
+    line's end need not be pose j's own IK solution), else pose i's solution.
     """
     held = frozenset(held)
     joints = []
@@ -52,17 +54,20 @@ def plan_poses(arm, poses, what: str, held=(), free=(0,), lines=()) -> Plan:
             return Plan(tuple(joints),
                         f"{what}: {name} at ({pos[0]:.3f}, {pos[1]:.3f}, {pos[2]:.3f}) puts "
                         f"the arm into {arm.world.describe(arm.collisions(q, held))}")
-    paths = []
+    paths, reached = [], {}
     for i, j in lines:
         name, pos, rot = poses[j]
+        start_q = reached.get(i, joints[i])
         if np.linalg.norm(np.asarray(pos) - np.asarray(poses[i][1])) < 1e-6:
             paths.append(None)
+            reached[j] = start_q
             continue
-        path = arm.plan_line(pos, rot, start_q=joints[i])
+        path = arm.plan_line(pos, rot, start_q=start_q)
         if path is None:
             return Plan(tuple(joints), f"{what}: {name} unreachable in a straight line from "
                                        f"the {poses[i][0]}")
         paths.append(path)
+        reached[j] = path[-1]
     return Plan(tuple(joints), lines=tuple(paths))
 
 

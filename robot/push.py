@@ -27,6 +27,8 @@ PUSH_SIDEWAYS = 0.03       # m
 PUSH_TILT = math.radians(10)
 PUSH_LANE = 0.06           # m: half-width of the strip the closed fist sweeps
 PUSH_GAP = 0.07            # m from the fist's axis back from the part's near face at the start
+PUSH_LINE = 0.01           # m: half-width of the lane's line, where the fist's middle meets the part
+PUSH_REACH = 0.03          # m the fist's axis goes on past where the lane's line meets the part
 PUSH_SHORT = 0.005         # m: an object this close to the commanded distance is pushed enough
 PUSH_MORE = 0.04           # m the fist goes on at most beyond the commanded distance
 
@@ -69,7 +71,16 @@ def push(p: Primitives, obj: str, part: str, distance: float = PUSH_DISTANCE) ->
         lateral = (float(np.clip(com_v, v_lo + 0.03, v_hi - 0.03))
                    if v_hi - v_lo > 0.06 else 0.5 * (v_lo + v_hi))
         aim = geo.centre + lateral * v
-        near_face = geo.span(d)[0] - (aim - geo.centre) @ d
+        # Where along the lane the fist meets the part: the start keeps PUSH_GAP back from
+        # the nearest of its points in the strip the fist sweeps, the approach goes on to
+        # PUSH_REACH past the nearest on the lane's line (a long handle crossed at a slant
+        # is met well after its end nearest the start).
+        part_rel = geo.points - aim
+        across, ahead = np.abs(part_rel @ v), part_rel @ d
+        in_lane = across < PUSH_LANE
+        near_face = float(ahead[in_lane].min()) if np.any(in_lane) else float(ahead.min())
+        on_line = across < PUSH_LINE
+        meets = float(ahead[on_line].min()) if np.any(on_line) else near_face
         z = max(floor + FINGER_REACH_BELOW + 0.006, min(geo.centre[2], geo.top - 0.005))
         raised = False
         if len(rest_pts):
@@ -83,16 +94,17 @@ def push(p: Primitives, obj: str, part: str, distance: float = PUSH_DISTANCE) ->
                 if z - FINGER_REACH_BELOW > geo.top - 0.003:
                     continue
         start = aim + (near_face - PUSH_GAP) * d
-        start[2] = z
+        reach = aim + (meets + PUSH_REACH) * d
+        start[2] = reach[2] = z
         # A push whose line misses the centre of mass turns the object instead of
         # moving it: lanes through it (within 1 cm) first, then nearest the radial one.
         misses = abs(com_v - lateral)
         # Going over another part (raised) only when nothing else is left.
         lanes.append(((raised, round(max(misses - 0.01, 0.0), 3),
-                       abs(C.wrap(heading - radial))), d, v, start))
+                       abs(C.wrap(heading - radial))), d, v, start, reach))
     lanes.sort(key=lambda lane: lane[0])
     chosen, plan = None, None
-    for _, d, v, start in lanes:
+    for _, d, v, start, reach in lanes:
         # The closed fist's flat side leads: fingers 2 and 3 side by side along the
         # hand's x (knuckle and tip both ~0.035 m out), not the knuckles that stick out
         # 0.047 m along −y and meet an edge before the fingertips do.
@@ -101,16 +113,16 @@ def push(p: Primitives, obj: str, part: str, distance: float = PUSH_DISTANCE) ->
         via = start + [0, 0, max(APPROACH, p.world.table_top_z + 0.10 - start[2])]
         plan = plan_poses(p.arm, [("above the push start", via, rot),
                                   ("push start", start, rot),
-                                  ("push end", start + (PUSH_GAP + distance + 0.02) * d, rot)],
+                                  ("push end", reach + (distance - 0.01) * d, rot)],
                           name, held=p.held_geoms(), free=(0, 1), lines=((0, 1), (1, 2)))
         if plan.ok:
-            chosen = (d, v, start, rot)
+            chosen = (d, v, start, reach, rot)
             break
     if chosen is None:
         return Result("push", False, plan.reason if plan is not None
                       else f"{name}: no approach reaches {part} first")
-    d, v, start, rot = chosen
-    motion = p.arm.move_joints(plan.joints[0], tolerance=LOADED_TOLERANCE)
+    d, v, start, reach, rot = chosen
+    motion = p.arm.move_joints_clear(plan.joints[0], tolerance=LOADED_TOLERANCE)
     if not motion.ok:
         return Result("push", False, f"{name}: {motion.reason}")
     motion = p.arm.move_line(start, rot, speed=0.08, tolerance=LOADED_TOLERANCE,
@@ -122,7 +134,7 @@ def push(p: Primitives, obj: str, part: str, distance: float = PUSH_DISTANCE) ->
             f"the hand hit {p.world.describe(touched)} before the push"
         return Result("push", False, f"{name}: {why}")
     body_set = frozenset(body_geoms)
-    motion = p.arm.move_line(start + (PUSH_GAP + 0.03) * d, rot, speed=0.05,
+    motion = p.arm.move_line(reach, rot, speed=0.05,
                              guard=lambda: bool(p.arm.touched() & body_set),
                              what="approach")
     first = sorted(p.arm.touched() & body_set)

@@ -240,7 +240,7 @@ def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.
     tu.arm.step_hooks.append(hook)
     try:
         here = start
-        flip = 1.0
+        flip, drawn = 1.0, None
         for k, leg in enumerate(legs):
             if k and carry_back is not None:
                 reason = _back_above(tu, tool, surface, -flip * np.asarray(legs[k - 1], float),
@@ -250,13 +250,20 @@ def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.
                 here = tu.arm.tcp_pose()[0] - [0, 0, CUT_PRESS]
             before = len(close())
             goal = here + flip * np.asarray(leg, float)
-            motion = tu.arm.move_line(goal, rot, speed=speed, what="stroke")
-            if not motion.ok and k == 0:
+            path = tu.arm.plan_line(goal, rot)
+            if path is None and k == 0:
                 # The arm cannot draw that way from here: stroke the other way (all
                 # legs mirrored, the same strokes).
                 flip = -1.0
                 goal = here + flip * np.asarray(leg, float)
-                motion = tu.arm.move_line(goal, rot, speed=speed, what="stroke")
+                path = tu.arm.plan_line(goal, rot)
+            if path is None and drawn is not None and \
+                    np.allclose(np.asarray(legs[k - 1], float), -np.asarray(leg, float)):
+                # Back over the stroke just drawn (a cut's forward stroke): the IK from the
+                # pressed blade's end may not find the line again, its joints backwards do.
+                path = drawn[::-1]
+            motion = tu.arm.move_line(goal, rot, speed=speed, what="stroke", path=path)
+            drawn = path
             if not motion.ok:
                 reason = motion.reason
                 break

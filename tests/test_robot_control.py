@@ -235,3 +235,31 @@ def test_a_carried_move_that_turns_the_hand_goes_slower():
     assert peak(1.5, carry=True) <= C.CARRIED_TURN_SPEED * 1.1
     assert peak(1.5, carry=False) > 0.8
     assert peak(0.0, carry=True) > 0.8
+
+
+def test_chained_lines_are_planned_from_where_the_line_before_ends():
+    """plan_poses plans line (1, 2) from the end of line (0, 1), where the arm will stand,
+    not from pose 1's own IK solution; an unchained line starts at its pose's solution."""
+    from robot.planning import plan_poses
+
+    class Arm:
+        """IK gives pose i the joints (i, …); a line from q to a pose ends at q + 10."""
+        def __init__(self):
+            self.starts = []
+
+        def solve_ik(self, pos, rot=None):
+            return np.full(6, float(pos[0]))
+
+        def collides(self, q, held=()):
+            return False
+
+        def plan_line(self, pos, rot=None, start_q=None):
+            self.starts.append(float(start_q[0]))
+            return [np.asarray(start_q), np.asarray(start_q) + 10.0]
+
+    arm = Arm()
+    poses = [(f"p{i}", np.array([float(i), 0.0, 0.0]), None) for i in range(4)]
+    plan = plan_poses(arm, poses, "test", lines=((0, 1), (1, 2), (0, 3)))
+    assert plan.ok
+    assert arm.starts == [0.0, 10.0, 0.0]        # line (1, 2) from line (0, 1)'s end
+    assert [float(path[-1][0]) for path in plan.lines] == [10.0, 20.0, 10.0]

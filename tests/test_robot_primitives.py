@@ -11,6 +11,7 @@ from robot import contacts  # noqa: E402
 from robot import control as C  # noqa: E402
 from robot import grasp as G  # noqa: E402
 from robot import hand_over as H  # noqa: E402
+from robot import liquid as L  # noqa: E402
 from robot import place as PL  # noqa: E402
 from robot import press as PR  # noqa: E402
 from robot import primitives as P  # noqa: E402
@@ -212,6 +213,47 @@ def test_push_moves_the_object_along_without_tipping_it(obj, part, seed):
     assert abs(moved[2]) < 0.01
     assert tilt_deg(rot0, p.world.object_pose(obj)[1]) < 10
     assert not contacts.touching(p.data, p.world.body_geoms(obj), p.arm.robot_geoms)
+
+
+def test_a_push_across_a_long_handle_at_a_slant_meets_it():
+    # Pinned as on e2e trial 7603: the lane crosses the hammer's handle at about 45°, its
+    # nearest end 6 cm to the side of the lane; the fist goes on until it meets the
+    # handle on the lane's line, not only 3 cm past that end.
+    p = prims(("hammer", "cup", "knife"), 0, placements={
+        "hammer": (0.521, 0.013, 0.379), "cup": (0.314, -0.055, -2.358),
+        "knife": (0.531, 0.317, -0.385)})
+    body = p.world.object_body("hammer")
+    com0 = p.data.subtree_com[body].copy()
+    result = PU.push(p, "hammer", "holdingPart")
+    assert result.success, result.reason
+    assert np.linalg.norm((p.data.subtree_com[body] - com0)[:2]) >= 0.06
+
+
+def test_a_push_is_planned_from_where_its_line_down_ends():
+    # Pinned as on e2e trial 7301: from the IK solution of the push start the push line
+    # was feasible, from where the line down to it left the arm it was not; the lanes are
+    # planned as they are moved, so the push takes one the arm can draw.
+    p = prims(("knife", "switch", "bowl"), 0, placements={
+        "knife": (0.572, 0.111, 2.552), "switch": (0.360, -0.068, 2.954),
+        "bowl": (0.458, -0.233, 1.974)})
+    body = p.world.object_body("knife")
+    com0 = p.data.subtree_com[body].copy()
+    result = PU.push(p, "knife", "holdingPart")
+    assert result.success, result.reason
+    assert np.linalg.norm((p.data.subtree_com[body] - com0)[:2]) >= 0.06
+
+
+def test_a_grasp_does_not_sweep_the_hand_through_another_object_on_the_way():
+    # The table of e2e trial 7603 (its placements, the can's drops, the IK's restarts
+    # seeded as there): the straight joint path from home to the first grasp found for
+    # the can swept the open hand through the bottle beside it.
+    world, _ = L.build_world(("mug", "can", "bowl", "bottle"), liquid={"can": 12}, seed=7603)
+    p = P.Primitives(C.Arm(world, seed=7603))
+    others = {o: p.world.object_pose(o)[0].copy() for o in ("mug", "bowl", "bottle")}
+    result = G.grasp(p, "can", "containingPart")
+    assert result.success, result.reason
+    for obj, pos in others.items():
+        assert np.linalg.norm(p.world.object_pose(obj)[0] - pos) < 0.005, obj
 
 
 def test_push_goes_on_until_the_object_has_moved_the_distance(monkeypatch):

@@ -199,6 +199,19 @@ def test_cut_strokes_the_blade_along_the_table():
     assert max(strokes()) >= 0.05                # the blade slid 5 cm along the table top
 
 
+def test_a_cut_whose_forward_stroke_the_ik_cannot_find_retraces_the_back_stroke():
+    # Pinned as on e2e trial 7302: from the end of the back stroke the IK found no line
+    # forward with the blade pressed on the table; the stroke back is that line's joints.
+    world, arm, prims, use, _ = tools(("knife", "chair", "scoop"), 0, placements={
+        "knife": (0.436, 0.162, 0.203), "chair": (0.045, 0.572, -1.571),
+        "scoop": (0.274, -0.218, -0.378)})
+    assert G.grasp(prims, "knife", "holdingPart").success
+    result = run(use, "cutWith", "knife", "cuttingPart", None)
+    assert result.success, result.reason
+    assert "unreachable" not in result.reason
+    assert len(result.details["strokes_m"]) == 2          # both strokes drawn
+
+
 def test_a_short_cut_fails_its_check_with_the_stroke_length(monkeypatch):
     monkeypatch.setattr(ST, "CUT_LENGTH", 0.025)
     world, arm, _, use, _ = held(("knife",), "knife", seed=0)
