@@ -52,6 +52,7 @@ BRUSH_STROKES = 2
 BRUSH_LENGTH = 0.03               # m in contact per stroke
 BRUSH_SWEEP = 0.06                # m commanded per stroke
 BRUSH_LIFT = 0.015                # m the brush is carried back above the surface
+REDRAW_DEEPER = (0.003, 0.006, 0.009)  # m pressed deeper than CUT_PRESS, in turn, a redrawn stroke
 
 
 def tool_frame(tu: ToolUse, obj: str, part: str) -> tuple[np.ndarray, np.ndarray]:
@@ -225,12 +226,14 @@ def _stroke_tracker(tu: ToolUse, tool, surface, body):
 
 
 def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.05,
-            carry_back: float | None = None):
+            carry_back: float | None = None, redraw_below: float | None = None):
     """Move the TCP through the horizontal ``legs`` (offsets, pressing ``CUT_PRESS``
     down) and return the strokes made in contact, each as its length along its leg. With
     ``carry_back`` each leg after the first starts where the one before started: the tool
     lifted that far, carried back above the surface and lowered until it touches again
-    (strokes drawn one way only)."""
+    (strokes drawn one way only); with ``redraw_below`` too, a leg that stayed in contact
+    less than that is drawn again from its start, pressed deeper by each of
+    ``REDRAW_DEEPER`` in turn (every stroke drawn is returned)."""
     tool = tu.world.part_geoms(obj, part)
     surface = tu.target_geoms(target)
     body = tu.world.object_body(obj)
@@ -240,29 +243,33 @@ def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.
     tu.arm.step_hooks.append(hook)
     try:
         here = start
-        flip, drawn = 1.0, None
-        for k, leg in enumerate(legs):
-            if k and carry_back is not None:
-                reason = _back_above(tu, tool, surface, -flip * np.asarray(legs[k - 1], float),
+        flip, drawn, press, redraws, previous = 1.0, None, CUT_PRESS, 0, None
+        k = 0
+        while k < len(legs):
+            leg = legs[k]
+            if previous is not None and carry_back is not None:
+                reason = _back_above(tu, tool, surface, -flip * np.asarray(previous, float),
                                      rot, carry_back)
                 if reason:
                     break
-                here = tu.arm.tcp_pose()[0] - [0, 0, CUT_PRESS]
+                here = tu.arm.tcp_pose()[0] - [0, 0, press]
             before = len(close())
             goal = here + flip * np.asarray(leg, float)
             path = tu.arm.plan_line(goal, rot)
-            if path is None and k == 0:
+            if path is None and previous is None:
                 # The arm cannot draw that way from here: stroke the other way (all
                 # legs mirrored, the same strokes).
                 flip = -1.0
                 goal = here + flip * np.asarray(leg, float)
                 path = tu.arm.plan_line(goal, rot)
-            if path is None and drawn is not None and \
-                    np.allclose(np.asarray(legs[k - 1], float), -np.asarray(leg, float)):
+            if path is None and previous is not None and \
+                    np.allclose(np.asarray(previous, float), -np.asarray(leg, float)):
                 # Back over the stroke just drawn (a cut's forward stroke): the IK from the
                 # pressed blade's end may not find the line again, its joints backwards do.
                 path = drawn[::-1]
-            motion = tu.arm.move_line(goal, rot, speed=speed, what="stroke", path=path)
+            # Pressed into the surface, the arm settles short of the line's end by the press.
+            motion = tu.arm.move_line(goal, rot, speed=speed, what="stroke", path=path,
+                                      tolerance=LOADED_TOLERANCE)
             drawn = path
             if not motion.ok:
                 reason = motion.reason
@@ -270,14 +277,22 @@ def strokes(tu: ToolUse, obj: str, part: str, target, legs, rot, label, speed=0.
             made = close()[before:]
             direction = np.asarray(leg, float) / np.linalg.norm(leg)
             lengths.append(max([abs(float((b - a) @ direction)) for a, b in made] or [0.0]))
-            here = goal
+            here, previous = goal, leg
+            if carry_back is not None and redraw_below is not None and \
+                    lengths[-1] < redraw_below and redraws < len(REDRAW_DEEPER):
+                # The arm's tracking error under the surface's push (2-3 mm) ate the press
+                # and the tool rode off the surface: the same leg again, pressed deeper.
+                press = CUT_PRESS + REDRAW_DEEPER[redraws]
+                redraws += 1
+                continue
+            k += 1
     finally:
         tu.arm.step_hooks.remove(hook)
     return lengths, reason
 
 
 def _stroked(tu: ToolUse, action: str, obj: str, part: str, target, legs, judge,
-             carry_back: float | None = None) -> Result:
+             carry_back: float | None = None, redraw_below: float | None = None) -> Result:
     """Bring the held part onto the target's surface and draw ``legs`` (multiples of the
     part's long axis) on it (``carry_back``: as :func:`strokes`); ``judge(lengths) -> (ok,
     text, details)`` reads the strokes in contact. A stroke the arm could not draw fails
@@ -286,7 +301,7 @@ def _stroked(tu: ToolUse, action: str, obj: str, part: str, target, legs, judge,
     if failed:
         return failed
     lengths, reason = strokes(tu, obj, part, target, [k * frame.u for k in legs], frame.rot,
-                              label, carry_back=carry_back)
+                              label, carry_back=carry_back, redraw_below=redraw_below)
     ok, text, details = judge(lengths)
     if reason:
         text += f"; {reason}"
@@ -317,7 +332,7 @@ def brush_with(tu: ToolUse, obj: str, part: str, target) -> Result:
                 f"with {part} on {tu.target_name(target)} (need {BRUSH_STROKES})",
                 {"strokes_m": lengths, "strokes": made})
     return _stroked(tu, "brushWith", obj, part, target, (-BRUSH_SWEEP,) * BRUSH_STROKES,
-                    judge, carry_back=BRUSH_LIFT)
+                    judge, carry_back=BRUSH_LIFT, redraw_below=BRUSH_LENGTH)
 
 
 def _back_above(tu: ToolUse, tool, surface, offset, rot, lift: float) -> str:

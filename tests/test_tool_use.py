@@ -391,6 +391,32 @@ def test_brush_makes_two_strokes_in_contact(monkeypatch):
     assert len(drawn) == ST.BRUSH_STROKES and float(drawn[0] @ drawn[1]) > 0
 
 
+def test_a_brush_stroke_that_rode_off_the_surface_is_drawn_again_pressed_deeper(monkeypatch):
+    """The table of e2e trial 7501 (its placements, the IK's restarts seeded as there):
+    pressed 4 mm below the touch, the brush stayed in contact for 8 mm of its first 6 cm
+    stroke (the arm stood 3 mm above its line under the table's push). A stroke short of
+    3 cm is drawn again from its start, pressed deeper, until both strokes are made."""
+    world = W.build_world(("toothbrush", "table", "can", "scoop"), seed=7501)
+    arm = Arm(world, seed=7501)
+    prims = Primitives(arm)
+    use = T.ToolUse(prims, {})
+    assert G.grasp(prims, "toothbrush", "holdingPart").success
+    lowered = []
+    below = arm.move_line
+
+    def recording(pos, *args, **kwargs):
+        if kwargs.get("what") == "stroke":
+            lowered.append(float(arm.tcp_pose()[0][2] - pos[2]))
+        return below(pos, *args, **kwargs)
+    monkeypatch.setattr(arm, "move_line", recording)
+    result = run(use, "brushWith", "toothbrush", "brushingPart", ("table", "supportingPart"))
+    assert result.success, result.reason
+    lengths = result.details["strokes_m"]
+    assert len(lengths) > ST.BRUSH_STROKES                       # a stroke was drawn again
+    assert lengths[0] < ST.BRUSH_LENGTH and sum(x >= ST.BRUSH_LENGTH for x in lengths) >= 2
+    assert max(lowered) > min(lowered) + 0.002                   # and pressed deeper
+
+
 def test_scoop_slides_on_the_table():
     world, arm, _, use, _ = held(("scoop",), "scoop", seed=0)
     strokes = contact_travel(arm, world.part_geoms("scoop", "scoopingPart"), [world.table_geom])
