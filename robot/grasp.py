@@ -129,9 +129,7 @@ def grasp(p: Primitives, obj: str, part: str, lift: float = LIFT) -> Result:
     plan, target, rot, via, pre = chosen
 
     p.arm.open_hand(0.3)
-    # The solution checked above, by way of home if the straight joint path there would
-    # sweep the open hand through another object (it knocked a bottle over on the way).
-    motion = p.arm.move_joints_clear(plan.joints[0])
+    motion = p.arm.move_joints_clear(plan.joints[0])    # the route checked above
     if motion.ok and np.linalg.norm(via - pre) > 1e-6:
         motion = p.arm.move_line(pre, rot, speed=0.1, what="pre-grasp")
     if not motion.ok:

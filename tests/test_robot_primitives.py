@@ -215,30 +215,24 @@ def test_push_moves_the_object_along_without_tipping_it(obj, part, seed):
     assert not contacts.touching(p.data, p.world.body_geoms(obj), p.arm.robot_geoms)
 
 
-def test_a_push_across_a_long_handle_at_a_slant_meets_it():
-    # Pinned as on e2e trial 7603: the lane crosses the hammer's handle at about 45°, its
-    # nearest end 6 cm to the side of the lane; the fist goes on until it meets the
-    # handle on the lane's line, not only 3 cm past that end.
-    p = prims(("hammer", "cup", "knife"), 0, placements={
-        "hammer": (0.521, 0.013, 0.379), "cup": (0.314, -0.055, -2.358),
-        "knife": (0.531, 0.317, -0.385)})
-    body = p.world.object_body("hammer")
+@pytest.mark.parametrize("placements", [
+    # e2e trial 7603: the lane crosses the hammer's handle at about 45°, its nearest end
+    # 6 cm to the side of the lane; the fist goes on until it meets the handle on the
+    # lane's line, not only 3 cm past that end.
+    {"hammer": (0.521, 0.013, 0.379), "cup": (0.314, -0.055, -2.358),
+     "knife": (0.531, 0.317, -0.385)},
+    # e2e trial 7301: from the IK solution of the push start the push line was feasible,
+    # from where the line down to it left the arm it was not; the lanes are planned as
+    # they are moved, so the push takes one the arm can draw.
+    {"knife": (0.572, 0.111, 2.552), "switch": (0.360, -0.068, 2.954),
+     "bowl": (0.458, -0.233, 1.974)},
+], ids=["a long handle crossed at a slant", "planned from where its line down ends"])
+def test_a_push_of_a_thin_tool_pinned_as_on_an_e2e_trial_moves_it(placements):
+    obj = next(iter(placements))                  # the pushed tool; the rest stand by
+    p = prims(tuple(placements), 0, placements=placements)
+    body = p.world.object_body(obj)
     com0 = p.data.subtree_com[body].copy()
-    result = PU.push(p, "hammer", "holdingPart")
-    assert result.success, result.reason
-    assert np.linalg.norm((p.data.subtree_com[body] - com0)[:2]) >= 0.06
-
-
-def test_a_push_is_planned_from_where_its_line_down_ends():
-    # Pinned as on e2e trial 7301: from the IK solution of the push start the push line
-    # was feasible, from where the line down to it left the arm it was not; the lanes are
-    # planned as they are moved, so the push takes one the arm can draw.
-    p = prims(("knife", "switch", "bowl"), 0, placements={
-        "knife": (0.572, 0.111, 2.552), "switch": (0.360, -0.068, 2.954),
-        "bowl": (0.458, -0.233, 1.974)})
-    body = p.world.object_body("knife")
-    com0 = p.data.subtree_com[body].copy()
-    result = PU.push(p, "knife", "holdingPart")
+    result = PU.push(p, obj, "holdingPart")
     assert result.success, result.reason
     assert np.linalg.norm((p.data.subtree_com[body] - com0)[:2]) >= 0.06
 

@@ -396,10 +396,7 @@ def test_a_brush_stroke_that_rode_off_the_surface_is_drawn_again_pressed_deeper(
     pressed 4 mm below the touch, the brush stayed in contact for 8 mm of its first 6 cm
     stroke (the arm stood 3 mm above its line under the table's push). A stroke short of
     3 cm is drawn again from its start, pressed deeper, until both strokes are made."""
-    world = W.build_world(("toothbrush", "table", "can", "scoop"), seed=7501)
-    arm = Arm(world, seed=7501)
-    prims = Primitives(arm)
-    use = T.ToolUse(prims, {})
+    world, arm, prims, use, _ = tools(("toothbrush", "table", "can", "scoop"), 7501)
     assert G.grasp(prims, "toothbrush", "holdingPart").success
     lowered = []
     below = arm.move_line
