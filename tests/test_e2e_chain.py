@@ -92,6 +92,24 @@ def test_the_scoop_beside_the_switch_plate_is_selected_where_the_user_points():
     assert record["success"], record["reason"]
 
 
+@needs_weights
+def test_the_second_pointing_finds_a_thin_tool_behind_a_cup():
+    # e2e trial 7905 of mug insertIn: the toothbrush lies behind the cup, and the spot on
+    # its few visible pixels was read as the mug, the cup and the table by turns (nothing,
+    # nothing, then the mug). Asked for a tool to insert, the robot rules out whatever is
+    # none, and the toothbrush is selected.
+    from robot.world import available_objects
+    reasoner = Reasoner()
+    rb, catalogue = reasoner.rulebase, available_objects()
+    row = check_row(("mug",), "insertIn", rb, catalogue, reasoner, "test")
+    report = evaluate([row], Setting(trials=1, seed=7905, execute=False), rb, catalogue,
+                      progress=False)
+    (record,) = report["records"]["mug:insertIn"]
+    assert record["second"] == "toothbrush" and "cup" in record["others"]
+    assert record["shown"][1][-1] == ["toothbrush"], record["shown"]
+    assert record["success"], record["reason"]
+
+
 def test_bad_options_are_one_line_errors(tmp_path):
     for args, named in ((["--trials", "0"], "--trials 0"),
                         (["--rows", str(tmp_path / "none.csv")], "none.csv"),

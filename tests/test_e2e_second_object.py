@@ -53,6 +53,26 @@ def test_the_completed_pair_is_the_pair_task_on_what_was_seen(reasoner):
     assert none is None
 
 
+def test_the_second_pointing_rules_out_what_cannot_fill_the_role(reasoner):
+    rb = reasoner.rulebase
+    need = chain.second_object_needed(rb, candidate(reasoner, ("mug",), "insertIn"))
+    names = ["mug", "knife", "cup", "toothbrush", "table"]
+    out = SO.unfitting(rb, need, names)
+    assert out == [o for o in names if not need.fits(rb, o)]
+    assert "mug" in out and "knife" not in out and "toothbrush" not in out
+    # chain.point gives the perception those names from the first pointing on, and adds
+    # what the user refuses after each pointing
+    asked, readings = [], iter([("cup",), ("knife",)])
+
+    def perceive(attempt, refused):
+        asked.append(refused)
+        return chain.Perception({"objects": [{"name": n} for n in next(readings)]},
+                                [], [], {}, 0.0)
+    seen, shown = chain.point(perceive, ("knife",), 3, ruled_out=("mug", "table", "mug"))
+    assert asked == [("mug", "table"), ("mug", "table", "cup")]
+    assert shown == [("cup",), ("knife",)] and seen.selected == ("knife",)
+
+
 def test_no_liquid_without_a_pour(reasoner):
     steps = candidate(reasoner, ("knife", "table"), "place")["steps"]
     assert chain.liquid_for(reasoner.rulebase, steps) == {}

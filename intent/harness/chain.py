@@ -121,7 +121,8 @@ def perceive(frames: Sequence, perceiver) -> Perception:
 
 
 def point(perceive: Callable[[int, tuple[str, ...]], Perception], targets: Sequence[str],
-          attempts: int) -> tuple[Perception, list[tuple[str, ...]]]:
+          attempts: int, ruled_out: Sequence[str] = ()
+          ) -> tuple[Perception, list[tuple[str, ...]]]:
     """The user points at ``targets`` until perception selects exactly them, at most
     ``attempts`` times: ``perceive(attempt, refused) -> Perception``.
 
@@ -129,10 +130,13 @@ def point(perceive: Callable[[int, tuple[str, ...]], Perception], targets: Seque
     shows that was not pointed at ("not the remote") and points again, and the refused
     names are ruled out of the next readings (:class:`perception.pipeline.Perceiver`'s
     ``refused``): a hammer the network reads as a remote is named by its next most likely
-    class. Returns (the last pointing's perception, what each pointing selected).
+    class. ``ruled_out``: names no reading may give from the first pointing on — what the
+    robot knows cannot be meant (asked for a container to pour from, it rules out every
+    object that is none). Returns (the last pointing's perception, what each pointing
+    selected).
     """
     targets = tuple(targets)
-    seen, shown, refused = None, [], []
+    seen, shown, refused = None, [], list(dict.fromkeys(ruled_out))
     for attempt in range(attempts):
         seen = perceive(attempt, tuple(refused))
         shown.append(seen.selected)

@@ -134,6 +134,12 @@ def fitting(rulebase, need: Need, candidates) -> list[str]:
     return [o for o in candidates if need.fits(rulebase, o)]
 
 
+def unfitting(rulebase, need: Need, candidates) -> list[str]:
+    """The objects among ``candidates`` that cannot fill ``need``'s role (the pointed object
+    itself among them), in their order: what the second pointing rules out."""
+    return [o for o in candidates if not need.fits(rulebase, o)]
+
+
 # --- lint ----------------------------------------------------------------------------------
 
 def problems(rulebase, reasoner=None) -> list:
@@ -195,5 +201,5 @@ def problems(rulebase, reasoner=None) -> list:
     return out
 
 
-__all__ = ["SecondObject", "Need", "second_objects", "phrases", "need_of", "fitting",
+__all__ = ["SecondObject", "Need", "second_objects", "phrases", "need_of", "fitting", "unfitting",
            "problems", "ground_facts", "ORDERS"]

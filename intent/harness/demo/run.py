@@ -33,6 +33,7 @@ from pathlib import Path
 
 from intent.errors import IntentError, RuleBaseError
 from intent.harness import chain
+from intent.harness.second_object import unfitting
 from intent.harness.demo.media import Camera, Recorder, bystander_view, write_images
 from intent.harness.demo.scenario import (DemoConfig, Scenario, check_scenario, scenario_of,
                                           stage)
@@ -109,9 +110,12 @@ def ask_for_second_object(world, scenario: Scenario, config: DemoConfig, reasone
     if target is None:
         return record, None, f"{need.request()} — nothing on the table fits"
     pointed = replace(scenario, attend=(target,))
+    from robot.world import available_objects
+    rulebase = reasoner.rulebase
     second, shown = chain.point(
         lambda attempt, refused: perception(world, pointed, attempt, refused=refused),
-        (target,), config.attempts)
+        (target,), config.attempts,
+        unfitting(rulebase, need, [o for o in available_objects() if o in rulebase.objects]))
     record["attempts"] = [list(s) for s in shown]
     record["perception"] = second
     if second.selected != (target,):

@@ -23,6 +23,7 @@ from intent.harness import chain
 from intent.harness.e2e import stages as S
 from intent.harness.e2e.distractors import DISTRACTORS, draw_distractors
 from intent.harness.e2e.rows import Row
+from intent.harness.second_object import unfitting
 
 POINT_ATTEMPTS = 3     # pointings per target before the user gives up (as intent demo)
 # A user points only at what they see: a staging in which a pointed object is more than
@@ -183,12 +184,12 @@ def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None]
         record["others"] = list(others)
         timing["world_s"] = time.perf_counter() - t
 
-        def point(targets) -> tuple[chain.Perception | None, str | None]:
+        def point(targets, ruled_out=()) -> tuple[chain.Perception | None, str | None]:
             try:
                 seen, shown = chain.point(
                     lambda attempt, refused: context.perceive(world, targets, seed, attempt,
                                                               refused),
-                    targets, setting.attempts)
+                    targets, setting.attempts, ruled_out)
             except PerceptionError as exc:            # the target is hidden from the user
                 return None, str(exc)
             record["pointings"] += len(shown)
@@ -240,7 +241,8 @@ def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None]
             if second is None:     # a row file's single row whose table has nothing fitting
                 return done(S.STAGING, f"{need.request()} — nothing on the table fits")
             t = time.perf_counter()
-            seen2, hidden = point((second,))
+            seen2, hidden = point((second,), unfitting(context.rulebase, need, [
+                o for o in context.catalogue if o in context.rulebase.objects]))
             timing["perception_s"] += time.perf_counter() - t
             if hidden:
                 return done(S.STAGING, hidden)
