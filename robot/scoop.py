@@ -41,7 +41,6 @@ SCOOP_ENTRY = 0.01                # m: it comes down the last this much on a 45Â
 # Front-down tilt it is carried out at: what it holds rests against its front wall, and the
 # handle rises clear of the near rim.
 SCOOP_CARRY = math.radians(35)
-SCOOP_RISE = 0.02                 # m it rises while turning up: the handle clears the near rim
 SCOOP_PASSES = 3                  # passes at most while each comes out with no drop
 
 
@@ -141,8 +140,9 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         # down onto a frictionless drop's top only pins it; from behind it rolls it on.
         high = start + [0, 0, SCOOP_ENTRY]
         low_pt = start + SCOOP_ENTRY * d
-        # Then it turns up about its trailing bottom corner (its front edge rises, what
-        # it gathered rolls back into it), to the carrying tilt, and rises out.
+        # Then it turns up about its trailing bottom corner, held on the floor (its front
+        # edge rises, what it gathered rolls back into it; a corner raised while turning
+        # lets the drops roll out under it), to the carrying tilt, and rises out.
         rel = (pts0 - c0) @ dip.T
         corner = rel[(rel @ d < trail + 0.002) & (rel[:, 2] < low + 0.003)]
         edge_rel = corner.mean(axis=0) if len(corner) else rel[np.argmin(rel[:, 2])]
@@ -156,8 +156,8 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         for f in (0.33, 0.67, 1.0):
             ang = SCOOP_DIP + f * (SCOOP_CARRY - SCOOP_DIP)
             poses.append((f"turn up {math.degrees(ang):.0f} deg",
-                          *tcp_for(tu.arm, edge_now, edge_end + [0, 0, f * SCOOP_RISE],
-                                   rotation(tip_axis, ang) @ turn, tcp0)))
+                          *tcp_for(tu.arm, edge_now, edge_end, rotation(tip_axis, ang) @ turn,
+                                   tcp0)))
         poses.append(("lift out", poses[-1][1] + [0, 0, depth + 0.06], poses[-1][2]))
         plan = plan_poses(tu.arm, poses, label, held=tu.prim.held_geoms(), free=())
         if plan.ok:

@@ -494,6 +494,21 @@ def test_a_scoop_with_no_straight_line_down_on_any_heading_says_so(monkeypatch):
     assert "into the container unreachable in a straight line" in result.reason
 
 
+def test_the_scoop_turns_up_on_the_floor_and_keeps_what_it_gathered():
+    # The table of e2e trial 8000 (placements, the bowl's drops, the IK's restarts seeded
+    # as there): the scoop gathered 4 or 5 drops at each of its 3 passes and lost them all
+    # while it turned up with its corner rising off the floor.
+    world, arm, prims, use, liquids = tools(
+        ("scoop", "bowl", "mug", "knife"), 8000, liquid={"bowl": 12},
+        placements={"scoop": (0.3309, -0.0688, 0.4054), "bowl": (0.5045, 0.2163, -2.7039),
+                    "mug": (0.5493, -0.2403, 0.3776), "knife": (0.2545, 0.2933, 1.8684)})
+    assert G.grasp(prims, "scoop", "holdingPart").success
+    result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    assert result.success, result.reason
+    rim = world.object_pose("bowl")[0][2] + L.container_cavity(world, "bowl").rim
+    assert (liquids["bowl"].positions(world.data)[:, 2] > rim + 0.01).sum() >= 1
+
+
 def test_an_empty_scoop_is_drawn_through_again():
     # Seed 37: the first pass comes out empty; the second, headed for where the drops lie
     # now, brings one out.
