@@ -6,9 +6,11 @@ Per scene seed (:func:`perception.seeds.staged_training_seeds`): a row drawn uni
 rendered ``renders_per_scene`` times — the first as built (the demo's camera, light and
 colours exactly) in ``p_as_built`` of the scenes, the others near it
 (:data:`perception.synth.NEAR_BUILT`). From each rendering come one
-labelled view per pointed object, in attention order, with the laser where the demo puts it
-(:func:`perception.synth.aim_point` plus one position of the hand's wobble,
-``laser_frames``' own), or, in ``p_anywhere`` of them, on a random pixel of the object deep
+labelled view per pointed object, in attention order, with the laser about the object's
+visible pixel nearest its median point (:func:`perception.synth.median_aim_point`, plus one
+position of the hand's wobble, ``laser_frames``' own; the demo's user aims at the deepest
+visible pixel, :func:`perception.synth.aim_point`, the same point or near it on most
+objects), or, in ``p_anywhere`` of them, on a random pixel of the object deep
 enough inside that the core lies on it (a user aims anywhere on an object); plus, in
 ``p_distractor`` of the scenes, one view with the spot on a distractor (the network must
 name what the spot is on, whatever the user meant). The spot looks like the demo's in half
@@ -24,7 +26,7 @@ import numpy as np
 from perception.labels import LabelSpace
 from perception.spot import SpotStyle, draw_spot, wobble_path
 from perception.synth import (NEAR_BUILT, SceneRenderer, SynthConfig, View, add_sensor_noise,
-                              aim_point, demo_spot_style)
+                              demo_spot_style, median_aim_point)
 
 
 @dataclass(frozen=True)
@@ -97,7 +99,7 @@ def _spot_centre(mask: np.ndarray, rng: np.random.Generator, style: SpotStyle,
         if len(xs):
             i = int(rng.integers(len(xs)))
             return (xs[i] + rng.uniform(-0.4, 0.4), ys[i] + rng.uniform(-0.4, 0.4))
-    path = wobble_path(aim_point(mask), config.wobble_frames, rng, sigma=0.8 * synth.scale,
+    path = wobble_path(median_aim_point(mask), config.wobble_frames, rng, sigma=0.8 * synth.scale,
                        jerk_p=0.0)
     x, y = path[int(rng.integers(len(path)))]
     return (float(x), float(y))

@@ -350,9 +350,10 @@ def laser_frames(world, targets, seed: int = 0, frames_per_target: int = 8,
 
     For a demo or an experiment on a world built elsewhere (e.g. with the arm): the view is
     rendered once (the world's own colours and camera unless ``randomise``), then each target
-    gets ``frames_per_target`` frames of a wobbling spot aimed at the centre of its visible
-    mask. A target that is not visible raises PerceptionError naming it. ``attempt`` > 0
-    is the user pointing again: the same view, another wobble of the hand.
+    gets ``frames_per_target`` frames of a wobbling spot aimed at the middle of what the user
+    sees of it most clearly (:func:`aim_point`). A target that is not visible raises
+    PerceptionError naming it. ``attempt`` > 0 is the user pointing again: the same view,
+    another wobble of the hand.
     """
     from perception.errors import PerceptionError
 
@@ -423,12 +424,30 @@ def demo_spot_style(config: SynthConfig) -> SpotStyle:
     return SpotStyle("red", float(np.mean(config.spot_core_px)), 4.5, 0.85, 0.8)
 
 
-def aim_point(mask: np.ndarray) -> tuple[float, float]:
-    """Where a user aims at an object of visible ``mask``: the visible pixel nearest the
-    mask's median point (inside the object even for a ring, such as a bowl seen from above)."""
+def median_aim_point(mask: np.ndarray) -> tuple[float, float]:
+    """The visible pixel of ``mask`` nearest its median point (inside the object even for a
+    ring): where the staged training views of :mod:`perception.staged_views` centre the
+    spot."""
     ys, xs = np.nonzero(mask)
     mx, my = np.median(xs), np.median(ys)
     k = int(np.argmin((xs - mx) ** 2 + (ys - my) ** 2))
+    return float(xs[k]), float(ys[k])
+
+
+def aim_point(mask: np.ndarray) -> tuple[float, float]:
+    """Where a user aims at an object of visible ``mask``: the middle of what they see of it
+    most clearly — the visible pixel farthest from the mask's edge (where the background or
+    whatever hides the object begins), of those the nearest the mask's median point. On a
+    thin or half-hidden tool that is its widest visible stretch, on the table the free place
+    farthest from what stands on it, on a ring (a bowl seen from above) a point of the ring."""
+    import cv2
+
+    ys, xs = np.nonzero(mask)
+    depth = cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2,
+                                  cv2.DIST_MASK_5)[1:-1, 1:-1][ys, xs]
+    deepest = np.flatnonzero(depth >= depth.max())
+    mx, my = np.median(xs), np.median(ys)
+    k = deepest[int(np.argmin((xs[deepest] - mx) ** 2 + (ys[deepest] - my) ** 2))]
     return float(xs[k]), float(ys[k])
 
 

@@ -148,3 +148,27 @@ def test_the_visible_share_of_an_object_counts_what_hides_it(labels):
     # the same cup where nothing stands before it
     free, _ = chain.build_world(["cup"], ["mug", "bowl"], 6400)
     assert visible_fractions(free, ["cup"], labels, config)["cup"] > 0.99
+
+
+def test_the_user_aims_at_the_clearest_part_of_what_they_see():
+    from perception.synth import aim_point
+    # The table with a knife lying near its middle: the aim keeps off the knife and the
+    # table's edges, where the free table is widest.
+    table = np.ones((60, 80), bool)
+    table[28:31, 30:60] = False                   # the knife, a hole in the table's mask
+    x, y = aim_point(table)
+    assert table[int(y), int(x)]
+    hole = np.argwhere(~table)
+    assert np.min(np.hypot(hole[:, 0] - y, hole[:, 1] - x)) >= 10
+    # A thin tool half hidden: a 1 px sliver out from behind a cup and a 4 px wide
+    # stretch; the aim is in the middle of the wide stretch, not on the sliver.
+    tool = np.zeros((40, 60), bool)
+    tool[20, 5:40] = True                         # the sliver
+    tool[18:22, 40:50] = True                     # the stretch in full view
+    x, y = aim_point(tool)
+    assert 41 <= x <= 48 and 19 <= y <= 20         # 2 px from every edge
+    # A ring (a bowl seen from above): a point of the ring itself.
+    yy, xx = np.mgrid[:41, :41]
+    ring = (np.hypot(yy - 20, xx - 20) > 10) & (np.hypot(yy - 20, xx - 20) < 15)
+    x, y = aim_point(ring)
+    assert ring[int(y), int(x)]
