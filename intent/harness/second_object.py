@@ -136,7 +136,8 @@ def fitting(rulebase, need: Need, candidates) -> list[str]:
 
 def unfitting(rulebase, need: Need, candidates) -> list[str]:
     """The objects among ``candidates`` that cannot fill ``need``'s role (the pointed object
-    itself among them), in their order: what the second pointing rules out."""
+    itself, and any the rule base does not know, among them), in their order: what the
+    second pointing rules out."""
     return [o for o in candidates if not need.fits(rulebase, o)]
 
 

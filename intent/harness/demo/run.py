@@ -33,10 +33,10 @@ from pathlib import Path
 
 from intent.errors import IntentError, RuleBaseError
 from intent.harness import chain
-from intent.harness.second_object import unfitting
 from intent.harness.demo.media import Camera, Recorder, bystander_view, write_images
 from intent.harness.demo.scenario import (DemoConfig, Scenario, check_scenario, scenario_of,
                                           stage)
+from intent.harness.second_object import unfitting
 
 
 def render_and_perceive(world, scenario: Scenario, config: DemoConfig, rulebase,
@@ -111,11 +111,9 @@ def ask_for_second_object(world, scenario: Scenario, config: DemoConfig, reasone
         return record, None, f"{need.request()} — nothing on the table fits"
     pointed = replace(scenario, attend=(target,))
     from robot.world import available_objects
-    rulebase = reasoner.rulebase
     second, shown = chain.point(
         lambda attempt, refused: perception(world, pointed, attempt, refused=refused),
-        (target,), config.attempts,
-        unfitting(rulebase, need, [o for o in available_objects() if o in rulebase.objects]))
+        (target,), config.attempts, unfitting(reasoner.rulebase, need, available_objects()))
     record["attempts"] = [list(s) for s in shown]
     record["perception"] = second
     if second.selected != (target,):

@@ -241,8 +241,8 @@ def run_trial(row: Row, index: int, context: Context, say: Callable[[str], None]
             if second is None:     # a row file's single row whose table has nothing fitting
                 return done(S.STAGING, f"{need.request()} — nothing on the table fits")
             t = time.perf_counter()
-            seen2, hidden = point((second,), unfitting(context.rulebase, need, [
-                o for o in context.catalogue if o in context.rulebase.objects]))
+            seen2, hidden = point((second,), unfitting(context.rulebase, need,
+                                                       context.catalogue))
             timing["perception_s"] += time.perf_counter() - t
             if hidden:
                 return done(S.STAGING, hidden)
