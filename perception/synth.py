@@ -429,9 +429,7 @@ def median_aim_point(mask: np.ndarray) -> tuple[float, float]:
     ring): where the staged training views of :mod:`perception.staged_views` centre the
     spot."""
     ys, xs = np.nonzero(mask)
-    mx, my = np.median(xs), np.median(ys)
-    k = int(np.argmin((xs - mx) ** 2 + (ys - my) ** 2))
-    return float(xs[k]), float(ys[k])
+    return _nearest_median(xs, ys, np.arange(len(xs)))
 
 
 def aim_point(mask: np.ndarray) -> tuple[float, float]:
@@ -445,9 +443,14 @@ def aim_point(mask: np.ndarray) -> tuple[float, float]:
     ys, xs = np.nonzero(mask)
     depth = cv2.distanceTransform(np.pad(mask.astype(np.uint8), 1), cv2.DIST_L2,
                                   cv2.DIST_MASK_5)[1:-1, 1:-1][ys, xs]
-    deepest = np.flatnonzero(depth >= depth.max())
+    return _nearest_median(xs, ys, np.flatnonzero(depth >= depth.max()))
+
+
+def _nearest_median(xs, ys, among) -> tuple[float, float]:
+    """Of the mask's pixels ``(xs, ys)``, the one of indices ``among`` nearest the mask's
+    median point."""
     mx, my = np.median(xs), np.median(ys)
-    k = deepest[int(np.argmin((xs[deepest] - mx) ** 2 + (ys[deepest] - my) ** 2))]
+    k = among[int(np.argmin((xs[among] - mx) ** 2 + (ys[among] - my) ** 2))]
     return float(xs[k]), float(ys[k])
 
 

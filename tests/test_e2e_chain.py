@@ -75,18 +75,24 @@ def test_the_command_runs_the_shipped_perception_on_a_row(tmp_path):
     assert record["pointings"] >= 1 and record["timing_s"]["perception_s"] > 0
 
 
+def perceived_trial(objects, task, seed):
+    """The record of one e2e trial of the row, seed ``seed``, perception only (no arm)."""
+    from robot.world import available_objects
+    reasoner = Reasoner()
+    rb, catalogue = reasoner.rulebase, available_objects()
+    row = check_row(objects, task, rb, catalogue, reasoner, "test")
+    report = evaluate([row], Setting(trials=1, seed=seed, execute=False), rb, catalogue,
+                      progress=False)
+    (record,) = report["records"][row.key]
+    return record
+
+
 @needs_weights
 def test_the_scoop_beside_the_switch_plate_is_selected_where_the_user_points():
     # e2e trial 7208 of scoop grasp: a dim spot on the small blue scoop, the switch plate's
     # bright corner beside it. A verifier trained on random views only took the corner for
     # the spot at all three pointings (the switch, then nothing twice).
-    from robot.world import available_objects
-    reasoner = Reasoner()
-    rb, catalogue = reasoner.rulebase, available_objects()
-    row = check_row(("scoop",), "grasp", rb, catalogue, reasoner, "test")
-    report = evaluate([row], Setting(trials=1, seed=7208, execute=False), rb, catalogue,
-                      progress=False)
-    (record,) = report["records"]["scoop:grasp"]
+    record = perceived_trial(("scoop",), "grasp", 7208)
     assert "switch" in record["others"]
     assert record["shown"] == [[["scoop"]]], record["shown"]
     assert record["success"], record["reason"]
@@ -98,13 +104,7 @@ def test_the_second_pointing_finds_a_thin_tool_behind_a_cup():
     # its few visible pixels was read as the mug, the cup and the table by turns (nothing,
     # nothing, then the mug). Asked for a tool to insert, the robot rules out whatever is
     # none, and the toothbrush is selected.
-    from robot.world import available_objects
-    reasoner = Reasoner()
-    rb, catalogue = reasoner.rulebase, available_objects()
-    row = check_row(("mug",), "insertIn", rb, catalogue, reasoner, "test")
-    report = evaluate([row], Setting(trials=1, seed=7905, execute=False), rb, catalogue,
-                      progress=False)
-    (record,) = report["records"]["mug:insertIn"]
+    record = perceived_trial(("mug",), "insertIn", 7905)
     assert record["second"] == "toothbrush" and "cup" in record["others"]
     assert record["shown"][1][-1] == ["toothbrush"], record["shown"]
     assert record["success"], record["reason"]
