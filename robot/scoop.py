@@ -26,7 +26,10 @@ SCOOP_PASS = 0.03                 # m of the scooping part's path inside the cav
 # Dipped front-down this far the scoop's open top faces its heading: drawn forward along
 # the floor it gathers what it meets over its front edge (the handle rises clear of the rim).
 SCOOP_DIP = math.radians(90)
-SCOOP_GAP = 0.0005                # m between the dipped scoop's lowest point and the floor: its front edge meets a drop below the middle and lifts it
+# m from the dipped scoop's lowest point to the floor, commanded below it: under the load of
+# the draw the arm lags up by 1-3 mm, and a front edge off the floor lets the drops slip
+# under it instead of climbing on; the grip and the bowl give
+SCOOP_GAP = -0.0015
 SCOOP_MARGIN = 0.006              # m kept from the container's wall
 # m its front edge's corners are driven past the far wall: a 4 cm straight edge in an 8 cm
 # round bowl stands 5 mm off the wall in its middle when its corners touch, which lets drops
@@ -109,7 +112,14 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
         towards = contents.mean(axis=0)[:2] - axis_pt[:2]
         if np.linalg.norm(towards) > 0.005:
             radial = math.atan2(towards[1], towards[0])
-    heading_now = math.atan2(u[1], u[0])
+    # The scoop's own long axis (the whole tool's, handle to part): the grip's direction
+    # to the part (u) is off it by a few degrees when the handle is held off its middle,
+    # and dipped 90° that yaw becomes a roll that lifts one corner of the front edge.
+    body = tu.points(tu.world.body_geoms(obj))[:, :2]
+    axis = np.linalg.svd(body - body.mean(axis=0), full_matrices=False)[2][0]
+    if float(axis @ (c0[:2] - body.mean(axis=0))) < 0:
+        axis = -axis
+    heading_now = math.atan2(axis[1], axis[0])
     tcp0 = tu.arm.tcp_pose()                 # where the hand held the part at c0
     unplanned = None                         # why the first heading that did not plan failed
 

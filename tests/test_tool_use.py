@@ -509,10 +509,26 @@ def test_the_scoop_turns_up_on_the_floor_and_keeps_what_it_gathered():
     assert (liquids["bowl"].positions(world.data)[:, 2] > rim + 0.01).sum() >= 1
 
 
+def test_the_dipped_scoop_is_level_across_its_front_edge():
+    # Held off the handle's middle, the grip's direction to the scoop is a few degrees off
+    # the tool's long axis; turned by that direction, the 90° dip made the yaw a 3-5° roll
+    # that lifted one corner of the front edge off the floor (drops slipped under it).
+    world, arm, _, use, _ = held(("scoop", "bowl"), "scoop", seed=2, liquid={"bowl": 12})
+    rolls, sweep = [], arm.sweep
+
+    def spy(*args, **kwargs):               # the turn up starts where the draw ended
+        across = world.object_pose("scoop")[1][:, 1]
+        rolls.append(math.degrees(math.asin(abs(float(across[2])))))
+        return sweep(*args, **kwargs)
+    arm.sweep = spy
+    run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
+    assert rolls and max(rolls) < 1.5, rolls
+
+
 def test_an_empty_scoop_is_drawn_through_again():
-    # Seed 37: the first pass comes out empty; the second, headed for where the drops lie
-    # now, brings one out.
-    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=37, liquid={"bowl": 12})
+    # Seed 35: the first pass comes out empty; the second, headed for where the drops lie
+    # now, brings some out.
+    world, _, _, use, liquids = held(("scoop", "bowl"), "scoop", seed=35, liquid={"bowl": 12})
     result = run(use, "scoopWith", "scoop", "scoopingPart", ("bowl", "containingPart"))
     assert result.success, result.reason
     assert result.details["passes"] == 2 and result.reason.endswith("(pass 2)")
