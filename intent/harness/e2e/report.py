@@ -147,8 +147,8 @@ def figure(report: dict, path: Path) -> None:
                         color="white" if grid[i, j] > 0.6 else "black")
     t = report["totals"]
     ax.set_title(f"intent e2e-eval --trials {report['trials']} --seed {report['seed']}: "
-                 f"{t['successes']}/{t['trials']} trials succeed; trials per row and where "
-                 f"the chain broke", fontsize=8)
+                 f"{t['successes']}/{t['trials']} trials succeed\n"
+                 f"trials per row and where the chain broke", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
