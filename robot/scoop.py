@@ -17,6 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from robot import liquid as L
+from robot import parts as P
 from robot.planning import plan_poses, rotation, tcp_for
 from robot.primitives import Result
 from robot.strokes import CUT_TILT, strokes, to_surface, tool_frame
@@ -115,9 +116,9 @@ def _scoop_pass(tu: ToolUse, label, obj, part, target, frame) -> Result:
     # The scoop's own long axis (the whole tool's, handle to part): the grip's direction
     # to the part (u) is off it by a few degrees when the handle is held off its middle,
     # and dipped 90° that yaw becomes a roll that lifts one corner of the front edge.
-    body = tu.points(tu.world.body_geoms(obj))[:, :2]
-    axis = np.linalg.svd(body - body.mean(axis=0), full_matrices=False)[2][0]
-    if float(axis @ (c0[:2] - body.mean(axis=0))) < 0:
+    body = P.part_geometry(tu.model, tu.data, tu.world.body_geoms(obj))
+    axis = body.axis[:2]
+    if float(axis @ (c0[:2] - body.centre[:2])) < 0:
         axis = -axis
     heading_now = math.atan2(axis[1], axis[0])
     tcp0 = tu.arm.tcp_pose()                 # where the hand held the part at c0
