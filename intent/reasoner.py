@@ -61,10 +61,10 @@ class Reasoner:
     (habits are then learned in memory only).  ``seed`` seeds the RNG that breaks exact ties
     uniformly at random (SPEC §6.2).  ``policy`` is the :class:`EvidencePolicy` turning
     probabilities into intervals, or its mode name (``"point"``: the paper's fixed-interval
-    fusion, ``"reliability"``, ``"yielding"``: the default); ``unsure_mu`` the μ threshold
-    below which the best candidate is "unsure"; ``mp_form`` the modus-ponens form (one of
-    ``intent.ds.MODUS_PONENS_FORMS``, default the material implication without
-    renormalisation).  ``learner`` replaces the profile's
+    fusion, ``"reliability"``, ``"yielding"``, ``"shared"``, ``"frequencies"``: the default);
+    ``unsure_mu`` the μ threshold below which the best candidate is "unsure"; ``mp_form`` the
+    modus-ponens form (one of ``intent.ds.MODUS_PONENS_FORMS``, default the material
+    implication without renormalisation).  ``learner`` replaces the profile's
     learner (or the default learner of :mod:`intent.habits` when there is no profile).
 
     One Reasoner may be shared by several threads (e.g. ROS callbacks): every method that
@@ -92,6 +92,10 @@ class Reasoner:
         self._learner = None if self.profile is not None else (
             learner if learner is not None else _default_learner())
         self._preferences = None if self.profile is not None else _empty_preferences()
+        # The user's frequencies (the frequencies policy's evidence): rebuilt from the
+        # profile's history when another writer changed it, else kept up to date here.
+        self._frequencies = None if self.profile is not None else _empty_frequencies()
+        self._frequencies_of: tuple | None = None
         # Most recently used last; bounded like the engine's own caches.
         self._prepared: OrderedDict[tuple, _Prepared] = OrderedDict()
 
@@ -118,6 +122,20 @@ class Reasoner:
     def preferences(self):
         """The learned action preferences: the profile's, else this Reasoner's own."""
         return self.profile.preferences if self.profile is not None else self._preferences
+
+    @property
+    def frequencies(self):
+        """The user's frequencies since the user last changed
+        (:class:`intent.frequencies.UserFrequencies`), from every answer of the profile's
+        history in order, else from this Reasoner's own answers."""
+        if self.profile is None:
+            return self._frequencies
+        key = (self.profile.revision, len(self.profile.history))
+        if self._frequencies is None or self._frequencies_of != key:
+            from intent.frequencies import UserFrequencies
+            self._frequencies = UserFrequencies.from_history(self.profile.history)
+            self._frequencies_of = key
+        return self._frequencies
 
     def load_scene(self, path) -> object:
         """A scene from a JSON file, validated against this Reasoner's rule base."""
@@ -176,11 +194,19 @@ class Reasoner:
         """How many feedbacks the learner has for ``group`` (for the habit reliability)."""
         return int(self.learner.feedback_count(group))
 
-    def user_evidence(self, group: tuple) -> fused_reasoning.UserEvidence:
-        """What the user said about ``group``: feedbacks, accepted tasks, action preferences."""
+    @_serialised
+    def user_evidence(self, group: tuple, priors: Mapping[str, float] | None = None
+                      ) -> fused_reasoning.UserEvidence:
+        """What the user said about ``group``: feedbacks, accepted tasks, action preferences,
+        and the user's frequencies over the group's tasks (``priors``: its class priors
+        {task: p}; None: the tasks of the group's last answer) with the current evidence."""
+        model = self.frequencies
+        frequencies = (model.frequencies(group, priors) if priors else
+                       model.frequencies(group)) or None
         return fused_reasoning.UserEvidence(self.feedback_count(group),
                                             self.learner.acceptances(group),
-                                            self.preferences.counts(group))
+                                            self.preferences.counts(group),
+                                            frequencies, model.current(group))
 
     # -- ranking --------------------------------------------------------------------------
 
@@ -208,10 +234,12 @@ class Reasoner:
         habits = self.habits(scene)
         marginals = prepared.compiled.evaluate(habits)
         group = tuple(scene.group)
+        priors = _group_priors(prepared.priors, group)
         return fused_reasoning.rank_fused(
             prepared.instances, scene, marginals, rng=self.rng, policy=self.policy,
             feedback_counts={group: self.feedback_count(group)}, learned=habits.keys(),
-            mp_form=self.mp_form, priors=prepared.priors, user=self.user_evidence(group))
+            mp_form=self.mp_form, priors=prepared.priors,
+            user=self.user_evidence(group, priors))
 
     def unsure(self, candidates) -> bool:
         """True when the best candidate's (signed) μ is below the threshold."""
@@ -225,8 +253,7 @@ class Reasoner:
         starting point when it starts from the prior, and the set of the group's tasks."""
         scene = self.scene(scene)
         group = tuple(scene.group)
-        tasks = self._prepare(scene).priors.tasks
-        return {task: p for (g, task), p in tasks.items() if g == group and p > 0.0}
+        return _group_priors(self._prepare(scene).priors, group)
 
     @_serialised
     def feedback(self, scene, accepted, refused=()) -> dict:
@@ -254,13 +281,19 @@ class Reasoner:
         actions, no = self._sequences(scene, accepted, task, refused)
         before = dict(self.learner.probabilities(group))
         if self.profile is not None:
+            frequencies = self.frequencies            # up to date with the file before
+            length = len(self.profile.history)
             # learn, append to the history and save atomically, under the profile's lock
             after = dict(self.profile.record(group, priors, task, actions, no))
             saved = str(self.profile.path)
+            if len(self.profile.history) == length + 1:   # no other writer's steps came in
+                frequencies.update(group, priors, task)
+                self._frequencies_of = (self.profile.revision, length + 1)
         else:
             after = dict(self.learner.update(group, priors, task))
             if actions:
                 self._preferences.update(group, actions, no)
+            self._frequencies.update(group, priors, task)
             saved = None
         return {"group": list(group), "task": task, "priors": priors, "before": before,
                 "after": after, "actions": [list(a) for a in actions], "saved": saved}
@@ -299,6 +332,16 @@ def _default_learner():
     """The default habit learner of :mod:`intent.habits` (a new profile's)."""
     from intent.habits import make_learner
     return make_learner()
+
+
+def _group_priors(priors, group: tuple) -> dict[str, float]:
+    """{task: p} of ``group``'s tasks in the habit-free marginals ``priors``."""
+    return {task: p for (g, task), p in priors.tasks.items() if g == group and p > 0.0}
+
+
+def _empty_frequencies():
+    from intent.frequencies import UserFrequencies
+    return UserFrequencies()
 
 
 def _empty_preferences():

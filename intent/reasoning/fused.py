@@ -61,7 +61,8 @@ class Evidence(NamedTuple):
     makes one per antecedent of every candidate (SPEC §11) and ``--explain`` is rare.
     """
 
-    kind: str           # "object", "part", "task", "afford" (OT) or "action" (OA)
+    kind: str           # "object", "part", "task", "afford" (OT), "action" (OA) or
+    #                     "chosen" (the user's frequency of the task, a point on the frame)
     about: tuple        # (obj,), (obj, part), (group, task) or (obj, part, action)
     value: float        # the confidence or marginal it was made from
     reliability: float  # 1.0: the point interval [p, p]; 0.0: vacuous
@@ -82,12 +83,16 @@ class Evidence(NamedTuple):
             return f"task({a[1]}, {'+'.join(a[0])})"
         if self.kind == "afford":
             return f"affords({a[1]}, {'+'.join(a[0])})"
+        if self.kind == "chosen":
+            return f"chosen({a[1]}, {'+'.join(a[0])})"
         return f"{a[2]}({a[0]}, {a[1]})"
 
     @property
     def source(self) -> str:
         if self.kind in ("object", "part"):
             return "detector"
+        if self.kind == "chosen":
+            return "the user's frequencies since the user last changed"
         if self.strength > 0:
             what = "OT" if self.kind == "afford" else "OA"
             answers = f"{self.accepted} yes" + (f", {self.refused} no" if self.refused else "")
@@ -157,7 +162,7 @@ class FusedCandidate:
                          f"{_f(self.antecedent.pl)}]")
         else:
             lines.append(f"    ⊗ evidence = detections ⊗ share P = {_f(self.share)} of the "
-                         f"group's frame (Pl of task, OT, OA, normalised) = "
+                         f"group's frame (its sources' Pl, normalised) = "
                          f"[{_f(self.antecedent.bel)}, {_f(self.antecedent.pl)}]")
         lines.append(f"    ⊙ rule -> [Bel, Pl] = [{_f(self.bel)}, {_f(self.pl)}]"
                      f"   μ = {_f(self.mu)}")
@@ -297,6 +302,46 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     return evidence, (seen, seen), choice
 
 
+def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: float,
+                          user: UserEvidence, learned: frozenset, r: float,
+                          frequencies: Mapping[str, float]) -> tuple | None:
+    """Frequencies policy: detections; the user's frequency u_g of the task (a Bayesian source
+    on the group's frame); the learned habit at reliability ``r`` (vacuous if none); the OA
+    marginals at reliability ρ_c, each ⊕ the user's answers. Returns what
+    :func:`_yielding_evidence` returns."""
+    evidence = _detections(instance, objects, 1.0)
+    if evidence is None:
+        return None
+    seen = 1.0
+    for ev in evidence:
+        seen *= ev.value
+    key = (tuple(instance.objects), instance.task)
+    u = float(frequencies.get(instance.task, 0.0))
+    evidence.append(Evidence("chosen", key, u, 1.0))
+    choice = u
+    p_task = marginals.tasks.get(key, 0.0)
+    if key in learned:
+        evidence.append(Evidence("task", key, p_task, r, user.feedbacks))
+        choice *= 1.0 - r * (1.0 - p_task)               # Pl of [r·p, 1 − r(1 − p)]
+    else:
+        evidence.append(Evidence("task", key, p_task, 0.0))
+    actions, answers = marginals.actions, user.actions
+    for about in instance.actions:
+        yes, no = answers.get(about, (0, 0))
+        p = actions.get(about, 0.0)
+        evidence.append(Evidence("action", about, p, rho, -1, int(yes), int(no), s))
+        choice *= yielded(p, rho, yes, no, s)[1]
+    return evidence, (seen, seen), choice
+
+
+def _class_frequencies(instances: Sequence, group: tuple, priors, marginals) -> dict:
+    """u_g with no answers: the group's class priors normalised over its candidates' tasks."""
+    tasks = (priors if priors is not None else marginals).tasks
+    p = {i.task: float(tasks.get((group, i.task), 0.0)) for i in instances}
+    total = sum(p.values())
+    return {t: (x / total if total > 0 else 1.0 / len(p)) for t, x in p.items()}
+
+
 def _rule_interval(interval: tuple) -> "ds.Interval":
     return _RULES.get(interval) or _RULES.setdefault(interval, ds.Interval(*interval))
 
@@ -348,13 +393,26 @@ def fuse_all(instances: Sequence, scene, marginals, *,
         group = tuple(scene.group)
         user = UserEvidence(feedbacks=int(feedback_counts.get(group, 0))) \
             if feedback_counts else NO_USER
-    rho, s = policy.rule_base_reliability(user.feedbacks), policy.acceptance_strength
-    h = policy.habit_trust(user.feedbacks)
+    s = policy.acceptance_strength
     applicable = []
-    for inst in instances:
-        made = _yielding_evidence(inst, objects, marginals, priors, rho, s, user, learned, h)
-        if made is not None:
-            applicable.append((inst, *made))
+    if policy.mode == "frequencies":
+        rho, r = policy.current_reliability(user.current), policy.habit_share
+        frequencies = user.frequencies
+        if frequencies is None:
+            frequencies = _class_frequencies(instances, tuple(scene.group), priors, marginals)
+        for inst in instances:
+            made = _frequencies_evidence(inst, objects, marginals, rho, s, user, learned, r,
+                                         frequencies)
+            if made is not None:
+                applicable.append((inst, *made))
+    else:
+        rho = policy.rule_base_reliability(user.feedbacks)
+        h = policy.habit_trust(user.feedbacks)
+        for inst in instances:
+            made = _yielding_evidence(inst, objects, marginals, priors, rho, s, user, learned,
+                                      h)
+            if made is not None:
+                applicable.append((inst, *made))
     # Which candidate the user means: Dempster's rule on the group's frame, whose contour is
     # the product of the choice sources' contours (Pl of the habit, OT and OA antecedents),
     # normalised over the candidates (the plausibility transform). The detections say

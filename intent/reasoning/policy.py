@@ -39,6 +39,23 @@ The two sources share one unit of trust, ρ(n) to the rule base and 1 − ρ(n) 
 answers taught the learner, so that a habit learned from a handful of answers only reorders
 what the affordances hold nearly equal, and after many the affordances only break the
 habit's ties.
+
+``"frequencies"`` — the default: the user's own frequencies since the user last changed
+(:class:`intent.frequencies.UserFrequencies`: changepoint detection over all of the user's
+answers, the rule base's class priors its Dirichlet mean) are a Bayesian source on the
+group's frame, contour u_g(c's task). The rule base's OA marginals are discounted by the
+reliability the user's current evidence n̄_g leaves them,
+
+.. math::  \rho_c(\bar n_g) = \kappa_c / (\kappa_c + \bar n_g)
+           \qquad (\kappa_c = \text{current\_half\_count})
+
+each ⊕ the user's answers about it as under ``yielding``; the learned habit of the task is a
+source of reliability ``habit_share`` r, [r·p, 1 − r(1 − p)]. The candidate's share is the
+plausibility transform of the product of these contours. At the cold start u_g is the
+normalised OT prior and ρ_c = 1 (the paper's fusion with the class priors); with a stable
+user n̄_g grows, ρ_c → 0 and the user's frequencies rule; after a change found in the other
+groups' answers n̄_g falls, and the affordances count again for what the user has not shown
+since.
 """
 from __future__ import annotations
 
@@ -50,23 +67,27 @@ from intent import ds
 from intent.errors import IntentError
 
 #: The policies, the paper's first.
-MODES = ("point", "reliability", "yielding", "shared")
+MODES = ("point", "reliability", "yielding", "shared", "frequencies")
 #: What ``EvidencePolicy()`` is.
-DEFAULT_MODE = "yielding"
+DEFAULT_MODE = "frequencies"
 
 
 @dataclass(frozen=True)
 class UserEvidence:
-    """What the user has said about the focus group, for the yielding policy.
+    """What the user has said about the focus group, for the yielding and frequencies policies.
 
     ``feedbacks``: the group's time-steps (the habit evidence n); ``tasks``: {task: times
     accepted}; ``actions``: the learned action preferences of the group, {(object, part,
     action): (accepted, refused)} (:class:`intent.preferences.ActionPreferences`).
+    For the frequencies policy: ``frequencies`` u_g {task: p} and ``current`` n̄_g
+    (:class:`intent.frequencies.UserFrequencies`); None: the normalised class priors, n̄ = 0.
     """
 
     feedbacks: int = 0
     tasks: Mapping[str, int] = field(default_factory=dict)
     actions: Mapping[tuple, tuple] = field(default_factory=dict)
+    frequencies: Mapping[str, float] | None = None
+    current: float = 0.0
 
 
 NO_USER = UserEvidence()
@@ -87,6 +108,9 @@ class EvidencePolicy:
     ``affordance_half_count`` (halved after κ feedbacks of the group); ``acceptance_strength``
     s: how many answers the ignorance of the imprecise Dirichlet model is worth. ``shared``
     gives the learned habit the rest, ``n / (κ + n)``.
+
+    ``frequencies`` mode: the OA marginals' reliability ``κ_c / (κ_c + n̄)`` with κ_c =
+    ``current_half_count``; the learned habit's reliability ``habit_share``.
     """
 
     mode: str = DEFAULT_MODE
@@ -96,15 +120,19 @@ class EvidencePolicy:
     habit_half_count: float = 5.0
     affordance_half_count: float = 10.0
     acceptance_strength: float = 2.0
+    current_half_count: float = 30.0
+    habit_share: float = 0.3
 
     def __post_init__(self):
         if self.mode not in MODES:
             raise IntentError(f"evidence mode {self.mode!r}: expected one of {', '.join(MODES)}")
-        for name in ("detection_reliability", "action_reliability", "prior_reliability"):
+        for name in ("detection_reliability", "action_reliability", "prior_reliability",
+                     "habit_share"):
             value = getattr(self, name)
             if not 0.0 <= value <= 1.0:
                 raise IntentError(f"evidence policy {name}={value}: must be in [0, 1]")
-        for name in ("habit_half_count", "affordance_half_count", "acceptance_strength"):
+        for name in ("habit_half_count", "affordance_half_count", "acceptance_strength",
+                     "current_half_count"):
             value = getattr(self, name)
             if not (value > 0 and math.isfinite(value)):
                 raise IntentError(f"evidence policy {name}={value}: must be > 0")
@@ -124,8 +152,8 @@ class EvidencePolicy:
     @property
     def yields(self) -> bool:
         """True for the policies whose candidates share the group's frame (``yielding``,
-        ``shared``)."""
-        return self.mode in ("yielding", "shared")
+        ``shared``, ``frequencies``)."""
+        return self.mode in ("yielding", "shared", "frequencies")
 
     def habit_reliability(self, n_feedbacks: int) -> float:
         """r(n) for a task probability learned from ``n_feedbacks`` (r(0) = prior)."""
@@ -142,6 +170,11 @@ class EvidencePolicy:
         """ρ(n) = κ / (κ + n): the yielding policy's trust in the rule base's affordances."""
         k = self.affordance_half_count
         return k / (k + max(0, int(n_feedbacks)))
+
+    def current_reliability(self, current: float) -> float:
+        """ρ_c(n̄) = κ_c / (κ_c + n̄): the frequencies policy's trust in the OA affordances."""
+        k = self.current_half_count
+        return k / (k + max(0.0, float(current)))
 
     # The reliability each kind of evidence gets; 1.0 in point mode ([p, p]).
     def detection_r(self) -> float:

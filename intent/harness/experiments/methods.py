@@ -44,8 +44,10 @@ class State:
     ``habits``: the learner's probabilities {task: p} (the engine's OT weights; {} = the
     class priors). ``counts``: how often each task was accepted so far. ``feedbacks``: the
     number of time-steps learned. ``actions``: the learned action preferences,
-    {(object, part, action): (accepted, refused)} (:mod:`intent.preferences`). ``truth``:
-    the subject's true distribution (oracle only).
+    {(object, part, action): (accepted, refused)} (:mod:`intent.preferences`).
+    ``frequencies``, ``current``: the user's frequencies of the group's tasks and the user's
+    current evidence n̄ (:mod:`intent.frequencies`). ``truth``: the subject's true
+    distribution (oracle only).
     """
 
     habits: Mapping[str, float] = field(default_factory=dict)
@@ -53,6 +55,8 @@ class State:
     feedbacks: int = 0
     truth: Mapping[str, float] | None = None
     actions: Mapping[tuple, tuple] = field(default_factory=dict)
+    frequencies: Mapping[str, float] | None = None
+    current: float = 0.0
 
 
 class Method:
@@ -142,7 +146,8 @@ class Fused(Method):
         # user-confirmed evidence (the reliability policy's n, the yielding policy's habit).
         learned = frozenset((know.group, t) for t in state.habits) if state.feedbacks \
             else frozenset()
-        user = fused.UserEvidence(state.feedbacks, state.counts, state.actions)
+        user = fused.UserEvidence(state.feedbacks, state.counts, state.actions,
+                                  state.frequencies, state.current)
         candidates = fused.fuse_all(know.instances, know.scene, know.marginals(state.habits),
                                     policy=self.policy,
                                     feedback_counts={know.group: state.feedbacks},

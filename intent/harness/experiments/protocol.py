@@ -13,11 +13,12 @@ which is what :func:`interactions` draws (from a seeded RNG), without sorting an
 
 **Training.** Records are lived in step order (the groups interleaved as in the file).
 Whatever the ranking, the user ends by accepting the record's task, so the habit update of
-SPEC §5 (the accepted task 1, every other task of the group 0) depends on the records only:
-:func:`learn` runs the learner once over a stream of subjects and keeps, for every group,
-the learner's state after each of that group's training steps. Several subjects in a stream
-are *habit switching* (the paper's Figs. 7 and 8): the learner carries over from one subject
-to the next, and so do the frequency baseline's counts.
+SPEC §5 (the accepted task 1, every other task of the group 0) and the user's frequencies
+(:mod:`intent.frequencies`) depend on the records only: :func:`learn` runs the learner once
+over a stream of subjects and keeps, for every group, the learner's state after each of that
+group's training steps. Several subjects in a stream are *habit switching* (the paper's
+Figs. 7 and 8): the learner carries over from one subject to the next, and so do the
+frequency baseline's counts and the user's frequencies.
 
 **Test.** At a chosen training step ``t`` the state is frozen and each of the group's test
 records (its last ``test_size``) is predicted; this is repeated for ``rounds`` rounds
@@ -129,12 +130,14 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
     Checks every record against the rule base first (RecordsError naming file:line).
     ``progress(n)`` is called with the number of training steps just done.
     """
+    from intent.frequencies import UserFrequencies
     from intent.preferences import ActionPreferences
 
     runs = []
     counts: dict[Group, Counter] = {}
     feedbacks: dict[Group, int] = {}
     preferences = ActionPreferences()
+    frequencies = UserFrequencies()
     for subject in stream:
         kb.check_records(subject.records)
         groups: dict[Group, GroupRun] = {}
@@ -153,7 +156,8 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
                 truth = {t: freq[t] / len(test) for t in know.tasks}
                 source = "test records"
             run = GroupRun(subject.name, group, train, test, truth, source)
-            run.states.append(_state(learner, know, counts, feedbacks, truth, preferences))
+            run.states.append(_state(learner, know, counts, feedbacks, truth, preferences,
+                                     frequencies))
             groups[group] = run
             train_steps.extend(train)
         train_steps.sort(key=lambda r: r.step)
@@ -163,22 +167,25 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
             # the yes to the record's sequence: its part-actions accepted (one sequence per
             # task, so no same-task refusals)
             preferences.update(record.group, know.instance_of[record.task].actions)
+            frequencies.update(record.group, know.priors, record.task)
             counts.setdefault(record.group, Counter())[record.task] += 1
             feedbacks[record.group] = feedbacks.get(record.group, 0) + 1
             groups[record.group].states.append(
                 _state(learner, know, counts, feedbacks, groups[record.group].truth,
-                       preferences))
+                       preferences, frequencies))
             if progress is not None and (k % 50 == 0 or k == len(train_steps)):
                 progress(50 if k % 50 == 0 else k % 50)
         runs.append(SubjectRun(subject.name, groups))
     return runs
 
 
-def _state(learner, know, counts, feedbacks, truth, preferences) -> State:
+def _state(learner, know, counts, feedbacks, truth, preferences, frequencies) -> State:
     return State(habits=learner_habits(learner, know),
                  counts=dict(counts.get(know.group, {})),
                  feedbacks=feedbacks.get(know.group, 0),
-                 truth=truth, actions=preferences.counts(know.group))
+                 truth=truth, actions=preferences.counts(know.group),
+                 frequencies=frequencies.frequencies(know.group, know.priors),
+                 current=frequencies.current(know.group))
 
 
 def evaluate(method: Method, kb: KnowledgeBase, run: GroupRun, step: int | None = None,
