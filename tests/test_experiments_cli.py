@@ -93,11 +93,18 @@ def test_full_run_shows_the_issue_claims(full_run):
         claims = rep[kind]["claims_hold"]
         assert claims["E3 <= 1.10 * E2"] == claims["E3 < E1"] == 3, kind
         assert claims["E2 <= 1.15 * oracle"] == 3, kind
-        # the default E3 (yielding, on Eq. 2) needs no more than E2 once the habits are
-        # learned
+        # the default E3 (the frequencies policy, on Eq. 2) needs no more than E2 at every
+        # training length, on the mean over the seeds
         fusion = {c["claim"]: c for c in rep[kind]["fusion"]["claims"]}
         assert fusion["E3 <= E2 after full training (all subjects)"]["holds"] == 3, kind
-        assert fusion["E3 <= E2 after 50"]["holds"] == 3, kind
+        steps = rep[kind]["steps"]
+        for length in ("5", "15", "50", "full"):
+            assert steps["E3"][length]["mean"] <= steps["E2"][length]["mean"], (kind, length)
+    # for single objects it lives through fewer interactions than habits alone, on the
+    # paper's learner and on the best other one, on every seed
+    fusion = {c["claim"]: c for c in rep["single"]["fusion"]["claims"]}
+    assert fusion["E3 lived < E2 lived"]["holds"] == 3
+    assert fusion["E3 lived < E2[changepoint] lived"]["holds"] == 3
     # every learner with E2 and E3 on it, the default (Eq. 2) named plainly
     assert "E3[changepoint]" in ab["single"] and "E2[changepoint]" in ab["single"]
     assert "E3[eq2]" not in ab["single"] and "E2[eq2]" not in ab["single"]
@@ -119,8 +126,8 @@ def test_full_run_writes_every_figure_and_the_report(full_run):
     report = (out_dir / "report.md").read_text()
     assert "3.225" in report and "| E3 |" in report    # the paper's numbers beside ours
     assert "| E3[point] | OT + OA + D-S, the paper's fixed intervals on Eq. 2 |" in report
-    assert "| E3[changepoint] | OT + OA + D-S, the yielding policy on the changepoint learner |" \
-        in report
+    assert "| E3[changepoint] | OT + OA + D-S, the frequencies policy on the changepoint " \
+        "learner |" in report
     assert "on the `eq2` habit learner" in report
     assert "### The fusion against habits alone, paired per seed" in report
     # the generated subjects are written out and read back as records files
@@ -182,9 +189,10 @@ def test_policy_chooses_e3_and_the_others_stay_beside_it(full_run, tmp_path):
     shared = json.loads(out.stdout)
     for kind in ("single", "multi"):
         assert shared[kind]["E3"] == result["ablation"][kind]["E3[shared]"]
-        assert shared[kind]["E3[yielding]"] == result["ablation"][kind]["E3"]
+        assert shared[kind]["E3[frequencies]"] == result["ablation"][kind]["E3"]
         # the paper's fusion stays on the paper's learner whichever policy E3 has
         assert shared[kind]["E3[point]"] == result["ablation"][kind]["E3[point]"]
     bad = intent("experiment", "ablation", "--policy", "fuzzy", "--out", tmp_path)
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1
-    assert "--policy fuzzy: expected one of point, reliability, yielding, shared" in bad.stderr
+    assert ("--policy fuzzy: expected one of point, reliability, yielding, shared, "
+            "frequencies") in bad.stderr

@@ -20,8 +20,9 @@ The OA numbers used below are the stock rule base's (``logic/oa.pl``): grasp hol
 0.95, push holdingPart 0.3, cutWith cuttingPart 0.95, grasp cuttingPart 0.3, push
 cuttingPart 0.1; every fusion rule's interval is [0.8, 1], so the paper's E3 (the point
 policy) orders like Bel = 0.8 · p(task) · Π p(action) (parts and object at confidence 1).
-The default E3 (the yielding policy) is re-derived from its formulas in
-``test_e3_yielding_counts_after_training``.
+The yielding policy is re-derived from its formulas in
+``test_e3_yielding_counts_after_training``, the default (the frequencies policy) in
+``test_e3_frequencies_counts_after_training``.
 """
 from collections import Counter
 from pathlib import Path
@@ -133,7 +134,46 @@ def test_e3_yielding_counts_after_training(kb, tiny):
     assert order[:2] == ["use", "pass"] and order[-1] == "push"
     assert contour["grasp"] == pytest.approx(contour["place"])
     assert counts(Fused("yielding"), kb, tiny) == [{3, 4}, {1}]
-    assert counts(Fused(), kb, tiny) == [{3, 4}, {1}]          # the default policy
+
+
+def test_e3_frequencies_counts_after_training(kb, tiny):
+    """The default policy after the same 4 feedbacks: the user's frequencies u (changepoint
+    detection over the answers, H = 0.001, the class priors' mean worth s = 10 answers;
+    re-derived by brute force over every set of change points), the Eq. 2 habit p at
+    reliability r = 0.3 (Pl = 1 − r(1 − p)), each OA marginal at ρ_c = 30/(30 + n̄) ⊕ its
+    acceptances as above; a candidate's contour is the product."""
+    from test_frequencies import brute_force
+    know = kb.group(KNIFE)
+    state = tiny.states[4]
+    answers = [(KNIFE, t) for t in ("use", "use", "pass", "use")]
+    u, current = brute_force(answers, 0.001, 10.0, {KNIFE: know.priors})
+    assert state.frequencies == pytest.approx(u[KNIFE], abs=1e-9)
+    assert state.current == pytest.approx(current[KNIFE], abs=1e-9)
+    rho, s = 30 / (30 + current[KNIFE]), 2.0
+
+    def pl(p, k):
+        return 1 - rho * (1 - p) * (s / (k + s)) / (1 - rho * (1 - p) * k / (k + s))
+
+    oa = know.marginals(None).actions
+    accepted = {("knife", "holdingPart", "grasp"): 3, ("knife", "cuttingPart", "cutWith"): 3,
+                ("knife", "cuttingPart", "grasp"): 1}
+    contour = {}
+    for inst in know.instances:
+        value = u[KNIFE][inst.task] * (1 - 0.3 * (1 - state.habits[inst.task]))
+        for atom in inst.actions:
+            value *= pl(oa[atom], accepted.get(atom, 0))
+        contour[inst.task] = value
+    order = sorted(contour, key=lambda t: -contour[t])
+    scores = Fused().scores(know, state)                     # the default policy
+    rule = {know.instance_of[t].rule: t for t in know.tasks}
+    assert sorted(scores, key=lambda r: -scores[r]) == [know.instance_of[t].rule for t in order]
+    # u: use .444, pass .225, grasp = place .128, push .077 (n̄ = 3.995, ρ_c = 0.883); the
+    # blade grasp of pass, confirmed once, keeps Pl 0.48 and holds pass behind grasp and
+    # place (0.090 each against 0.080): use, grasp and place tied, pass, push
+    assert order[0] == "use" and order[3:] == ["pass", "push"]
+    assert contour["grasp"] == pytest.approx(contour["place"])
+    assert {rule[r] for r in scores} == set(know.tasks)
+    assert counts(Fused(), kb, tiny) == [{2, 3}, {1}]
 
 
 def test_e3_shared_discounts_the_habit_by_what_the_rule_base_lost(kb, tiny):

@@ -375,7 +375,7 @@ def test_a_version_2_profile_of_the_code_before_keeps_its_learner_and_ranks_as_b
     """tests/data/profile_v2_eq2.json was written by the code before the changepoint learner
     and the shared policy (main ade0219), 15 answers over five groups; profile_v2_ranks.json
     holds what that code ranked with it (one Reasoner(profile, seed=0) per scene, its
-    default policy). It keeps its Eq. 2 learner and ranks exactly as it did."""
+    default policy, yielding). It keeps its Eq. 2 learner and ranks exactly as it did."""
     from intent.reasoner import Reasoner
     path = tmp_path / "old.json"
     raw = open(os.path.join(DATA, "profile_v2_eq2.json"), "rb").read()
@@ -385,7 +385,7 @@ def test_a_version_2_profile_of_the_code_before_keeps_its_learner_and_ranks_as_b
     assert Profile.load(path).learner.to_dict() == stored["learner"]
     expected = json.load(open(os.path.join(DATA, "profile_v2_ranks.json")))
     for name, scene in expected["scenes"].items():
-        reasoner = Reasoner(profile=path, seed=0)                  # today's default policy
+        reasoner = Reasoner(profile=path, seed=0, policy="yielding")   # that code's default
         assert reasoner.rank(scene) == expected["ranks"][name]["fused"], name
         assert reasoner.rank(scene, mode="task") == expected["ranks"][name]["task"], name
     assert path.read_bytes() == raw                               # ranking writes nothing
