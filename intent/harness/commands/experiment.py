@@ -39,8 +39,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "E3 runs on the default learner in any case")
     parser.add_argument("--policy", default=None, metavar="NAME",
                         help="E3's evidence policy: point (the paper's), reliability, "
-                             "yielding, shared (default: the reasoning's default); the "
-                             "others are reported as E3[NAME]")
+                             "yielding, shared, frequencies (default: the reasoning's "
+                             "default); the others are reported as E3[NAME]")
     parser.add_argument("--replications", type=int, default=10,
                         help="seeds of the simulated subjects for the replications "
                              "(default: %(default)s)")

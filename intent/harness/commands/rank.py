@@ -10,6 +10,12 @@ from intent.harness import json_stdout
 
 HELP = "rank the candidates for a scene (fused action sequences, tasks or part-actions)"
 MODES = ("fused", "task", "action")
+#: The ``--evidence`` help of ``rank`` and ``session``.
+EVIDENCE_HELP = ("fused mode's evidence policy: point (the paper's point intervals), "
+                 "reliability (discounted sources), yielding (the rule base gives way to the "
+                 "user's answers), shared (yielding, the habit discounted too) or frequencies "
+                 "(the user's own frequencies since the user last changed, the affordances "
+                 "discounted by the user's current evidence; default) (docs/ds.md)")
 
 
 def add_arguments(parser) -> None:
@@ -22,10 +28,7 @@ def add_arguments(parser) -> None:
                              "action: part-action atoms by OA marginal")
     from intent.reasoning.policy import DEFAULT_MODE, MODES as EVIDENCE_MODES
     parser.add_argument("--evidence", choices=EVIDENCE_MODES, default=DEFAULT_MODE,
-                        help="fused mode's evidence policy: point (the paper's point "
-                             "intervals), reliability (discounted sources), yielding (the "
-                             "rule base gives way to the user's answers; default) or shared "
-                             "(yielding, the habit discounted too) (docs/reasoning.md)")
+                        help=EVIDENCE_HELP)
     parser.add_argument("--explain", action="store_true",
                         help="fused mode: print each candidate's rule, evidence intervals, "
                              "conjunction and result")

@@ -12,12 +12,10 @@ def add_arguments(parser) -> None:
                         help="the user's profile file (created if missing)")
     parser.add_argument("--rounds", type=int, default=1, metavar="N",
                         help="time-steps to run (default 1; 0 = until end of input or q)")
+    from intent.harness.commands.rank import EVIDENCE_HELP
     from intent.reasoning.policy import DEFAULT_MODE, MODES as EVIDENCE_MODES
     parser.add_argument("--evidence", choices=EVIDENCE_MODES, default=DEFAULT_MODE,
-                        help="fused mode's evidence policy: point (the paper's point "
-                             "intervals), reliability (discounted sources), yielding (the "
-                             "rule base gives way to the user's answers; default) or shared "
-                             "(yielding, the habit discounted too) (docs/reasoning.md)")
+                        help=EVIDENCE_HELP)
     parser.add_argument("--seed", type=int, default=0,
                         help="seed of the tie-breaking RNG (default 0)")
 

@@ -135,9 +135,11 @@ def render(results: dict, settings: dict) -> str:
              f"test; Eq. 2 with α = {settings['alpha']}, w_i = 1/(i+1), i = 1 "
              f"{'the most recent' if settings['order'] == 'recent-first' else 'the oldest'} "
              "feedback, initial p = 0.1.", "",
-             f"E3 is the fused ranking under the `{settings.get('policy', 'yielding')}` "
-             "evidence policy (the default: the rule base's affordances give way to the "
-             f"user's answers, `docs/ds.md`) on the `{settings.get('learner', 'eq2')}` habit "
+             f"E3 is the fused ranking under the `{settings.get('policy', 'frequencies')}` "
+             "evidence policy (the default: the user's own frequencies since the user last "
+             "changed, found across all of the user's answers, with the rule base's "
+             "affordances discounted by the user's current evidence, `docs/ds.md`) on the "
+             f"`{settings.get('learner', 'eq2')}` habit "
              "learner (a new profile's, `docs/habits.md`); E3[x] is the same fusion on the "
              "habit learner x, E3[point] the paper's fixed-interval fusion on Eq. 2.",
              "", "## Ablation after full training (paper Table 12, Fig. 13)", "",
@@ -151,7 +153,7 @@ def render(results: dict, settings: dict) -> str:
         if m not in ab["single"]:
             continue
         ps, pm = PAPER_TABLE_12["single"].get(m), PAPER_TABLE_12["multi"].get(m)
-        what = DESCRIPTIONS[m].format(policy=settings.get("policy", "yielding"),
+        what = DESCRIPTIONS[m].format(policy=settings.get("policy", "frequencies"),
                                       learner=settings.get("learner", "eq2"))
         lines.append(f"| {m} | {what} | {_ms(ab['single'][m])} | "
                      f"{'–' if ps is None else ps} | {_ms(ab['multi'].get(m))} | "
@@ -392,11 +394,12 @@ def commentary(results: dict) -> list[str]:
             out.append(f"- E3 trails E2 after full training ({label}, {_pct(e3, e2)})." + cold)
         else:
             out.append(f"- E3 after full training ({label}): {_pct(e3, e2)} against E2. The "
-                       "yielding policy discounts the rule base's affordances by κ/(κ + n) "
-                       "as the group's feedbacks n grow, and every part-action the user "
-                       "confirmed stops counting against its sequence, so the learned habits "
-                       "order what the user has shown; the rest is the habit learner's "
-                       "(E3[x] differs from E3 only in it)." + cold)
+                       "frequencies policy ranks by the user's own frequencies since the "
+                       "user last changed, the rule base's affordances discounted by "
+                       "κ_c/(κ_c + n̄) as the user's current evidence n̄ about the group "
+                       "grows and every part-action the user confirmed no longer counting "
+                       "against its sequence; the Eq. 2 habit at reliability 0.3 reorders "
+                       "only what the frequencies hold nearly equal." + cold)
     oracle = _mean(ab, "single", "oracle")
     e2 = _mean(ab, "single", "E2")
     if oracle is not None and e2 is not None:

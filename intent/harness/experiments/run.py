@@ -43,7 +43,7 @@ from intent.harness.experiments.records import format_group, read_records, write
 
 EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "replications", "all")
 #: The replications' seeds start here: declared for the final figures before they were run,
-#: and used to choose nothing (the policy's settings were chosen on seeds 100-109).
+#: and used to choose nothing (the policies' settings were chosen on seeds 100-119).
 REPLICATION_SEED = 1000
 
 
