@@ -391,6 +391,29 @@ def test_a_version_2_profile_of_the_code_before_keeps_its_learner_and_ranks_as_b
     assert path.read_bytes() == raw                               # ranking writes nothing
 
 
+def test_a_version_2_profile_of_the_code_before_gets_the_default_policys_frequencies(tmp_path):
+    """The same file under today's default policy: no field is added or migrated, the
+    user's frequencies are rebuilt from its history in order, and ranking writes nothing."""
+    from intent.frequencies import UserFrequencies
+    from intent.reasoner import Reasoner
+    path = tmp_path / "old.json"
+    raw = open(os.path.join(DATA, "profile_v2_eq2.json"), "rb").read()
+    path.write_bytes(raw)
+    stored = json.loads(raw)
+    expected = UserFrequencies.from_history(stored["history"])
+    reasoner = Reasoner(profile=path, seed=0)
+    scenes = json.load(open(os.path.join(DATA, "profile_v2_ranks.json")))["scenes"]
+    for name, scene in scenes.items():
+        group = tuple(o["name"] for o in scene["objects"])
+        priors = reasoner.priors(scene)
+        user = reasoner.user_evidence(group, priors)
+        assert user.frequencies == expected.frequencies(group, priors), name
+        assert user.current == expected.current(group), name
+        ranked = reasoner.rank(scene)
+        assert sorted(c["task"] for c in ranked) == sorted(priors), name
+    assert path.read_bytes() == raw
+
+
 def test_a_version_1_profile_is_saved_as_version_2_keeping_its_history(tmp_path):
     from intent.reasoner import Reasoner
     path = tmp_path / "old.json"
