@@ -123,9 +123,12 @@ class UserFrequencies:
         if mean is None:
             return {}
         out = dict.fromkeys(mean, 0.0)
+        s = self.prior_strength
         for w, counts in self._runs:
+            c = counts.get(group, {})
+            scale = w / (math.fsum(c.values()) + s)
             for t in out:
-                out[t] += w * self._predictive(counts, group, t, mean)
+                out[t] += scale * (c.get(t, 0.0) + s * mean[t])
         return out
 
     def current(self, group) -> float:

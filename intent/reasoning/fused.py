@@ -273,9 +273,7 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     evidence = _detections(instance, objects, 1.0)
     if evidence is None:
         return None
-    seen = 1.0
-    for ev in evidence:
-        seen *= ev.value
+    seen = _product(ev.value for ev in evidence)
     key = (tuple(instance.objects), instance.task)
     p_task = marginals.tasks.get(key, 0.0)
     if key in learned:
@@ -293,13 +291,29 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     yes = int(user.tasks.get(instance.task, 0))
     evidence.append(Evidence("afford", key, prior, prior_rho, -1, yes, 0, s))
     choice *= yielded(prior, prior_rho, yes, 0, s)[1]
+    choice *= _part_actions(instance, marginals, user, rho, s, evidence)
+    return evidence, (seen, seen), choice
+
+
+def _product(values) -> float:
+    out = 1.0
+    for v in values:
+        out *= v
+    return out
+
+
+def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
+                  evidence: list) -> float:
+    """The candidate's OA marginals at reliability ``rho``, each ⊕ the user's answers about
+    it: appended to ``evidence``; returns the product of their Pl."""
     actions, answers = marginals.actions, user.actions
+    choice = 1.0
     for about in instance.actions:
         yes, no = answers.get(about, (0, 0))
         p = actions.get(about, 0.0)
         evidence.append(Evidence("action", about, p, rho, -1, int(yes), int(no), s))
         choice *= yielded(p, rho, yes, no, s)[1]
-    return evidence, (seen, seen), choice
+    return choice
 
 
 def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: float,
@@ -312,9 +326,7 @@ def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: 
     evidence = _detections(instance, objects, 1.0)
     if evidence is None:
         return None
-    seen = 1.0
-    for ev in evidence:
-        seen *= ev.value
+    seen = _product(ev.value for ev in evidence)
     key = (tuple(instance.objects), instance.task)
     u = float(frequencies.get(instance.task, 0.0))
     evidence.append(Evidence("chosen", key, u, 1.0))
@@ -325,12 +337,7 @@ def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: 
         choice *= 1.0 - r * (1.0 - p_task)               # Pl of [r·p, 1 − r(1 − p)]
     else:
         evidence.append(Evidence("task", key, p_task, 0.0))
-    actions, answers = marginals.actions, user.actions
-    for about in instance.actions:
-        yes, no = answers.get(about, (0, 0))
-        p = actions.get(about, 0.0)
-        evidence.append(Evidence("action", about, p, rho, -1, int(yes), int(no), s))
-        choice *= yielded(p, rho, yes, no, s)[1]
+    choice *= _part_actions(instance, marginals, user, rho, s, evidence)
     return evidence, (seen, seen), choice
 
 

@@ -123,12 +123,14 @@ def learner_habits(learner, know) -> dict[str, float]:
 
 
 def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
-          test_size: int = 10, progress: Callable[[int], None] | None = None
-          ) -> list[SubjectRun]:
+          test_size: int = 10, progress: Callable[[int], None] | None = None,
+          users: dict | None = None) -> list[SubjectRun]:
     """Run ``learner`` over the subjects' training records in order (habit switching).
 
     Checks every record against the rule base first (RecordsError naming file:line).
-    ``progress(n)`` is called with the number of training steps just done.
+    ``progress(n)`` is called with the number of training steps just done. ``users``: a dict
+    shared by the runs of several learners over one stream — the user's frequencies depend
+    on the records only, so an empty one is filled with them and a filled one is read.
     """
     from intent.frequencies import UserFrequencies
     from intent.preferences import ActionPreferences
@@ -137,8 +139,18 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
     counts: dict[Group, Counter] = {}
     feedbacks: dict[Group, int] = {}
     preferences = ActionPreferences()
-    frequencies = UserFrequencies()
-    for subject in stream:
+    users = {} if users is None else users
+    frequencies = None if users else UserFrequencies()
+
+    def user(key, group):
+        """(u_g, n̄_g) at ``key`` of the stream: computed on the first run, then read."""
+        if frequencies is not None:
+            know = kb.group(group)
+            users[key] = (frequencies.frequencies(group, know.priors),
+                          frequencies.current(group))
+        return users[key]
+
+    for index, subject in enumerate(stream):
         kb.check_records(subject.records)
         groups: dict[Group, GroupRun] = {}
         train_steps: list[Record] = []
@@ -157,7 +169,7 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
                 source = "test records"
             run = GroupRun(subject.name, group, train, test, truth, source)
             run.states.append(_state(learner, know, counts, feedbacks, truth, preferences,
-                                     frequencies))
+                                     user((index, group), group)))
             groups[group] = run
             train_steps.extend(train)
         train_steps.sort(key=lambda r: r.step)
@@ -167,25 +179,25 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
             # the yes to the record's sequence: its part-actions accepted (one sequence per
             # task, so no same-task refusals)
             preferences.update(record.group, know.instance_of[record.task].actions)
-            frequencies.update(record.group, know.priors, record.task)
+            if frequencies is not None:
+                frequencies.update(record.group, know.priors, record.task)
             counts.setdefault(record.group, Counter())[record.task] += 1
             feedbacks[record.group] = feedbacks.get(record.group, 0) + 1
             groups[record.group].states.append(
                 _state(learner, know, counts, feedbacks, groups[record.group].truth,
-                       preferences, frequencies))
+                       preferences, user((index, k), record.group)))
             if progress is not None and (k % 50 == 0 or k == len(train_steps)):
                 progress(50 if k % 50 == 0 else k % 50)
         runs.append(SubjectRun(subject.name, groups))
     return runs
 
 
-def _state(learner, know, counts, feedbacks, truth, preferences, frequencies) -> State:
+def _state(learner, know, counts, feedbacks, truth, preferences, user) -> State:
     return State(habits=learner_habits(learner, know),
                  counts=dict(counts.get(know.group, {})),
                  feedbacks=feedbacks.get(know.group, 0),
                  truth=truth, actions=preferences.counts(know.group),
-                 frequencies=frequencies.frequencies(know.group, know.priors),
-                 current=frequencies.current(know.group))
+                 frequencies=user[0], current=user[1])
 
 
 def evaluate(method: Method, kb: KnowledgeBase, run: GroupRun, step: int | None = None,

@@ -80,6 +80,8 @@ class Context:
     stream: list[SubjectData]
     _runs: dict = field(default_factory=dict)
     bar: Progress | None = None
+    #: the user's frequencies along the stream, shared by every learner's run (``learn``)
+    _users: dict = field(default_factory=dict)
 
     def runs(self, learner_name: str | None = None, **options) -> list[SubjectRun]:
         """The stream learned by ``learner_name`` (default: the default learner; memoised:
@@ -90,7 +92,8 @@ class Context:
         if key not in self._runs:
             self._runs[key] = learn(self.kb, self.stream, learner,
                                     test_size=self.config.test_size,
-                                    progress=self.bar.advance if self.bar else None)
+                                    progress=self.bar.advance if self.bar else None,
+                                    users=self._users)
         return self._runs[key]
 
     def label(self, text: str) -> None:
