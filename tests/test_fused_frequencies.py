@@ -16,7 +16,8 @@ from hypothesis import given, settings, strategies as st
 from intent.errors import IntentError
 from intent.reasoning.fused import EvidencePolicy, UserEvidence, fuse_all, rank_fused
 from test_fused import KNIFE, G, Marginals, Obj, Scene
-from test_fused_yielding import ALL, POINT, PRIORS, pl_yield, shares, with_habits
+from test_fused_yielding import (ALL, POINT, PRIORS, normalised, pl_yield, ranked_tasks, shares,
+                                 with_habits)
 
 FREQ = EvidencePolicy(mode="frequencies", current_half_count=30.0, habit_share=0.3,
                       acceptance_strength=2.0)
@@ -37,8 +38,7 @@ def test_cold_start_shares_are_the_normalised_prior_times_the_oa_marginals():
                "grasp": pi["grasp"] * a[("knife", "holdingPart", "grasp")],
                "pass": pi["pass"] * a[("knife", "cuttingPart", "grasp")],
                "push": pi["push"] * a[("knife", "holdingPart", "push")]}
-    total = sum(contour.values())
-    assert shares(ranked) == pytest.approx({t: v / total for t, v in contour.items()})
+    assert shares(ranked) == pytest.approx(normalised(contour))
     # the same shares as the yielding policy's cold start: both are the paper's product
     yielding = fuse_all(ALL, KNIFE, PRIORS, policy=EvidencePolicy(mode="yielding"),
                         priors=PRIORS)
@@ -66,12 +66,9 @@ def test_learned_group_by_hand():
     contour["grasp"] *= oa(("knife", "holdingPart", "grasp"))
     contour["pass"] *= oa(("knife", "cuttingPart", "grasp"))
     contour["push"] *= oa(("knife", "holdingPart", "push"))
-    total = sum(contour.values())
-    assert shares(ranked) == pytest.approx({t: v / total for t, v in contour.items()})
-    order = [c.instance.task for c in rank_fused(ALL, KNIFE, with_habits(habits),
-                                                 rng=random.Random(0), policy=FREQ,
-                                                 priors=PRIORS, user=user, learned=learned)]
-    assert order == ["use", "pass", "grasp", "push"]
+    assert shares(ranked) == pytest.approx(normalised(contour))
+    assert ranked_tasks(with_habits(habits), FREQ, priors=PRIORS, user=user,
+                        learned=learned) == ["use", "pass", "grasp", "push"]
 
 
 @settings(max_examples=150, deadline=None)
@@ -96,9 +93,7 @@ def test_after_a_change_of_the_user_the_affordances_count_again():
     u = {"use": 0.2, "grasp": 0.2, "pass": 0.45, "push": 0.15}
     stable = UserEvidence(200, {}, {}, u, 200.0)
     changed = UserEvidence(200, {}, {}, u, 1.0)
-    order = [c.instance.task for c in rank_fused(ALL, SURE, PRIORS, rng=random.Random(0),
-                                                 policy=FREQ, priors=PRIORS, user=stable)]
-    assert order[0] == "pass"
+    assert ranked_tasks(PRIORS, FREQ, SURE, priors=PRIORS, user=stable)[0] == "pass"
     after = shares(fuse_all(ALL, SURE, PRIORS, policy=FREQ, priors=PRIORS, user=changed))
     # ρ_c = 30/31: grasp 0.2 · 0.90, use 0.2 · 0.90 · 0.95, pass 0.45 · 0.32, push 0.15 · 0.23
     assert sorted(after, key=lambda t: -after[t]) == ["grasp", "use", "pass", "push"]
@@ -110,9 +105,8 @@ def test_the_habit_reorders_only_what_the_frequencies_hold_equal():
     u = {"use": 0.3, "grasp": 0.3, "pass": 0.2, "push": 0.2}
     user = UserEvidence(40, {}, {}, u, 10.0 ** 6)
     habits = {"use": 0.1, "grasp": 0.6, "pass": 0.9, "push": 0.1}
-    order = [c.instance.task for c in rank_fused(
-        ALL, SURE, with_habits(habits), rng=random.Random(0), policy=FREQ, priors=PRIORS,
-        user=user, learned=[(G, t) for t in habits])]
+    order = ranked_tasks(with_habits(habits), FREQ, SURE, priors=PRIORS, user=user,
+                         learned=[(G, t) for t in habits])
     # grasp beats use (equal u, better habit); pass beats push likewise; but the habit's
     # 0.9 for pass does not lift it over use: 0.2 · 0.97 < 0.3 · 0.73
     assert order == ["grasp", "use", "pass", "push"]

@@ -57,6 +57,17 @@ def shares(candidates):
     return {c.instance.task: c.share for c in candidates}
 
 
+def normalised(contour):
+    total = sum(contour.values())
+    return {t: v / total for t, v in contour.items()}
+
+
+def ranked_tasks(marginals, policy, scene=KNIFE, **options):
+    """The tasks of ``ALL`` as ranked under ``policy`` (ties broken by Random(0))."""
+    return [c.instance.task for c in rank_fused(ALL, scene, marginals, rng=random.Random(0),
+                                                policy=policy, **options)]
+
+
 # --- the interval of one proposition ---------------------------------------------------
 
 @settings(max_examples=200, deadline=None)
@@ -128,17 +139,13 @@ def test_learned_group_by_hand():
         "pass": 0.25 * pl_yield(0.6, 0.5, 4) * pl_yield(a[("knife", "cuttingPart", "grasp")], 0.5, 4),
         "push": 0.05 * pl_yield(0.3, 0.5) * pl_yield(a[("knife", "holdingPart", "push")], 0.5),
     }
-    total = sum(contour.values())
-    assert shares(ranked) == pytest.approx({t: v / total for t, v in contour.items()})
+    assert shares(ranked) == pytest.approx(normalised(contour))
     # the grasp of the blade was confirmed 4 times: pass now leads grasp, as the habits say
-    order = [c.instance.task for c in rank_fused(ALL, KNIFE, with_habits(habits),
-                                                 rng=random.Random(0), policy=YIELD,
-                                                 priors=PRIORS, user=user, learned=learned)]
-    assert order == ["use", "pass", "grasp", "push"]
-    point = [c.instance.task for c in rank_fused(ALL, KNIFE, with_habits(habits),
-                                                 rng=random.Random(0), policy=POINT,
-                                                 learned=learned)]
-    assert point == ["use", "grasp", "pass", "push"]    # the fixed 0.3 holds pass back
+    assert ranked_tasks(with_habits(habits), YIELD, priors=PRIORS, user=user,
+                        learned=learned) == ["use", "pass", "grasp", "push"]
+    # the fixed 0.3 holds pass back
+    assert ranked_tasks(with_habits(habits), POINT, learned=learned) == \
+        ["use", "grasp", "pass", "push"]
 
 
 unit = st.floats(0.0, 1.0, allow_nan=False)
