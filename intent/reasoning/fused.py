@@ -291,7 +291,7 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     yes = int(user.tasks.get(instance.task, 0))
     evidence.append(Evidence("afford", key, prior, prior_rho, -1, yes, 0, s))
     choice *= yielded(prior, prior_rho, yes, 0, s)[1]
-    choice *= _part_actions(instance, marginals, user, rho, s, evidence)
+    choice = _part_actions(instance, marginals, user, rho, s, evidence, choice)
     return evidence, (seen, seen), choice
 
 
@@ -303,11 +303,10 @@ def _product(values) -> float:
 
 
 def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
-                  evidence: list) -> float:
+                  evidence: list, choice: float) -> float:
     """The candidate's OA marginals at reliability ``rho``, each ⊕ the user's answers about
-    it: appended to ``evidence``; returns the product of their Pl."""
+    it: appended to ``evidence``; returns ``choice`` times their Pl, multiplied in turn."""
     actions, answers = marginals.actions, user.actions
-    choice = 1.0
     for about in instance.actions:
         yes, no = answers.get(about, (0, 0))
         p = actions.get(about, 0.0)
@@ -337,7 +336,7 @@ def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: 
         choice *= 1.0 - r * (1.0 - p_task)               # Pl of [r·p, 1 − r(1 − p)]
     else:
         evidence.append(Evidence("task", key, p_task, 0.0))
-    choice *= _part_actions(instance, marginals, user, rho, s, evidence)
+    choice = _part_actions(instance, marginals, user, rho, s, evidence, choice)
     return evidence, (seen, seen), choice
 
 
