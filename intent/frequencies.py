@@ -34,9 +34,10 @@ the answers given since. The ``frequencies`` evidence policy
 gives the rule base's affordances the reliability κ/(κ + n̄_g).
 
 Hypotheses below ``1e-9`` of the weight are dropped, and of the rest the ``max_runs``
-likeliest kept. The state is rebuilt from a profile's history (:meth:`from_history`), which
-keeps the answers in the order the user gave them, so a profile needs no field for it. Like
-the learners, this knows no object or task name.
+likeliest kept (:func:`intent.habits.run_lengths`, as the changepoint learner does). The
+state is rebuilt from a profile's history (:meth:`from_history`), which keeps the answers in
+the order the user gave them, so a profile needs no field for it. Like the learners, this
+knows no object or task name.
 """
 from __future__ import annotations
 
@@ -44,7 +45,8 @@ import math
 from typing import Iterable, Mapping
 
 from intent.errors import IntentError
-from intent.habits import Group, _check_priors, _prior_mean, _strength, _unit, as_group, group_key
+from intent.habits import (Group, _check_priors, _prior_mean, _strength, _unit, as_group,
+                           group_key, run_lengths)
 
 #: The settings, chosen on the experiments' development seeds 100–119 (docs/experiments.md).
 HAZARD = 0.001
@@ -101,16 +103,7 @@ class UserFrequencies:
             c[group] = g
             grown.append([joint * (1.0 - h), c])
         fresh = [h * mean[accepted] * total, {group: {accepted: 1.0}}]
-        hypotheses = [fresh, *grown]
-        z = math.fsum(w for w, _ in hypotheses)
-        if not z > 0:                      # nothing predicted this answer: start afresh
-            hypotheses, z = [[1.0, {group: {accepted: 1.0}}]], 1.0
-        kept = [[w / z, c] for w, c in hypotheses if w / z >= 1e-9]
-        if len(kept) > self.max_runs:      # the likeliest, still shortest first
-            top = sorted(range(len(kept)), key=lambda k: -kept[k][0])[: self.max_runs]
-            kept = [kept[k] for k in sorted(top)]
-        z = math.fsum(w for w, _ in kept)
-        self._runs = [[w / z, c] for w, c in kept]
+        self._runs = run_lengths([fresh, *grown], {group: {accepted: 1.0}}, self.max_runs)
         self._mean[group] = mean
         self.answers += 1
 

@@ -262,6 +262,22 @@ def _strength(value, what: str) -> float:
     return x
 
 
+def run_lengths(hypotheses: list, afresh, max_runs: int) -> list:
+    """Changepoint hypotheses ``[[weight, state], ...]`` (shortest segment first) after an
+    update: normalised, those below 1e-9 of the weight dropped, the ``max_runs`` likeliest
+    kept in their order and normalised again; ``[[1.0, afresh]]`` when none predicted the
+    answer (total weight 0)."""
+    z = math.fsum(w for w, _ in hypotheses)
+    if not z > 0:                       # nothing predicted this answer: start afresh
+        hypotheses, z = [[1.0, afresh]], 1.0
+    kept = [[w / z, c] for w, c in hypotheses if w / z >= 1e-9]
+    if len(kept) > max_runs:            # the likeliest, still shortest first
+        top = sorted(range(len(kept)), key=lambda k: -kept[k][0])[:max_runs]
+        kept = [kept[k] for k in sorted(top)]
+    z = math.fsum(w for w, _ in kept)
+    return [[w / z, c] for w, c in kept]
+
+
 def _prior_mean(priors: Mapping[str, float]) -> dict[str, float]:
     """π: the priors normalised to a distribution (uniform when they are all zero)."""
     total = math.fsum(priors.values())
@@ -517,16 +533,7 @@ class ChangepointLearner(Learner):
             c[accepted] = c.get(accepted, 0.0) + 1.0
             grown.append([joint * (1.0 - h), c])
         fresh = [h * old.get(accepted, 0.0) * math.fsum(w for w, _ in runs), {accepted: 1.0}]
-        hypotheses = [fresh, *grown]
-        z = math.fsum(w for w, _ in hypotheses)
-        if not z > 0:                       # nothing predicted this task: start afresh
-            hypotheses, z = [[1.0, {accepted: 1.0}]], 1.0
-        kept = [[w / z, c] for w, c in hypotheses if w / z >= 1e-9]
-        if len(kept) > self.max_runs:       # the likeliest, still shortest first
-            top = sorted(range(len(kept)), key=lambda k: -kept[k][0])[: self.max_runs]
-            kept = [kept[k] for k in sorted(top)]
-        z = math.fsum(w for w, _ in kept)
-        self._runs[group] = [[w / z, c] for w, c in kept]
+        self._runs[group] = run_lengths([fresh, *grown], {accepted: 1.0}, self.max_runs)
         self._mean[group] = mean
 
     def probabilities(self, group) -> dict[str, float]:

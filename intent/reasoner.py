@@ -95,7 +95,7 @@ class Reasoner:
         # The user's frequencies (the frequencies policy's evidence): rebuilt from the
         # profile's history when another writer changed it, else kept up to date here.
         self._frequencies = None if self.profile is not None else _empty_frequencies()
-        self._frequencies_of: tuple | None = None
+        self._frequencies_of: int | None = None      # the profile revision they are of
         # Most recently used last; bounded like the engine's own caches.
         self._prepared: OrderedDict[tuple, _Prepared] = OrderedDict()
 
@@ -130,11 +130,11 @@ class Reasoner:
         history in order, else from this Reasoner's own answers."""
         if self.profile is None:
             return self._frequencies
-        key = (self.profile.revision, len(self.profile.history))
-        if self._frequencies is None or self._frequencies_of != key:
+        revision = self.profile.revision      # every save of the file counts one up
+        if self._frequencies is None or self._frequencies_of != revision:
             from intent.frequencies import UserFrequencies
             self._frequencies = UserFrequencies.from_history(self.profile.history)
-            self._frequencies_of = key
+            self._frequencies_of = revision
         return self._frequencies
 
     def load_scene(self, path) -> object:
@@ -201,8 +201,7 @@ class Reasoner:
         and the user's frequencies over the group's tasks (``priors``: its class priors
         {task: p}; None: the tasks of the group's last answer) with the current evidence."""
         model = self.frequencies
-        frequencies = (model.frequencies(group, priors) if priors else
-                       model.frequencies(group)) or None
+        frequencies = model.frequencies(group, priors or None) or None
         return fused_reasoning.UserEvidence(self.feedback_count(group),
                                             self.learner.acceptances(group),
                                             self.preferences.counts(group),
@@ -282,13 +281,13 @@ class Reasoner:
         before = dict(self.learner.probabilities(group))
         if self.profile is not None:
             frequencies = self.frequencies            # up to date with the file before
-            length = len(self.profile.history)
+            revision = self.profile.revision
             # learn, append to the history and save atomically, under the profile's lock
             after = dict(self.profile.record(group, priors, task, actions, no))
             saved = str(self.profile.path)
-            if len(self.profile.history) == length + 1:   # no other writer's steps came in
+            if self.profile.revision == revision + 1:   # no other writer's save came in
                 frequencies.update(group, priors, task)
-                self._frequencies_of = (self.profile.revision, length + 1)
+                self._frequencies_of = self.profile.revision
         else:
             after = dict(self.learner.update(group, priors, task))
             if actions:

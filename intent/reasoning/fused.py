@@ -33,12 +33,15 @@ base through the engine's fusion instances and the scene.
 """
 from __future__ import annotations
 
+import math
 import random
 from dataclasses import dataclass
+from functools import partial
 from typing import Iterable, Mapping, NamedTuple, Sequence
 
 from intent import ds
 from intent.engine.fusion import Step
+from intent.habits import _prior_mean
 from intent.reasoning.policy import NO_USER, EvidencePolicy, UserEvidence, yielded
 
 #: Below this μ of the best candidate the system says it is unsure (see docs/reasoning.md).
@@ -273,7 +276,7 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     evidence = _detections(instance, objects, 1.0)
     if evidence is None:
         return None
-    seen = _product(ev.value for ev in evidence)
+    seen = math.prod(ev.value for ev in evidence)
     key = (tuple(instance.objects), instance.task)
     p_task = marginals.tasks.get(key, 0.0)
     if key in learned:
@@ -293,13 +296,6 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     choice *= yielded(prior, prior_rho, yes, 0, s)[1]
     choice = _part_actions(instance, marginals, user, rho, s, evidence, choice)
     return evidence, (seen, seen), choice
-
-
-def _product(values) -> float:
-    out = 1.0
-    for v in values:
-        out *= v
-    return out
 
 
 def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
@@ -325,7 +321,7 @@ def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: 
     evidence = _detections(instance, objects, 1.0)
     if evidence is None:
         return None
-    seen = _product(ev.value for ev in evidence)
+    seen = math.prod(ev.value for ev in evidence)
     key = (tuple(instance.objects), instance.task)
     u = float(frequencies.get(instance.task, 0.0))
     evidence.append(Evidence("chosen", key, u, 1.0))
@@ -341,11 +337,10 @@ def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: 
 
 
 def _class_frequencies(instances: Sequence, group: tuple, priors, marginals) -> dict:
-    """u_g with no answers: the group's class priors normalised over its candidates' tasks."""
+    """u_g with no answers: the group's class priors normalised over its candidates' tasks
+    (what :class:`intent.frequencies.UserFrequencies` gives a group never answered)."""
     tasks = (priors if priors is not None else marginals).tasks
-    p = {i.task: float(tasks.get((group, i.task), 0.0)) for i in instances}
-    total = sum(p.values())
-    return {t: (x / total if total > 0 else 1.0 / len(p)) for t, x in p.items()}
+    return _prior_mean({i.task: float(tasks.get((group, i.task), 0.0)) for i in instances})
 
 
 def _rule_interval(interval: tuple) -> "ds.Interval":
@@ -400,27 +395,25 @@ def fuse_all(instances: Sequence, scene, marginals, *,
         user = UserEvidence(feedbacks=int(feedback_counts.get(group, 0))) \
             if feedback_counts else NO_USER
     s = policy.acceptance_strength
-    applicable = []
     if policy.mode == "frequencies":
-        rho, r = policy.current_reliability(user.current), policy.habit_share
         frequencies = user.frequencies
         if frequencies is None:
             frequencies = _class_frequencies(instances, tuple(scene.group), priors, marginals)
-        for inst in instances:
-            made = _frequencies_evidence(inst, objects, marginals, rho, s, user, learned, r,
-                                         frequencies)
-            if made is not None:
-                applicable.append((inst, *made))
+        evidence_of = partial(_frequencies_evidence, objects=objects, marginals=marginals,
+                              rho=policy.current_reliability(user.current), s=s, user=user,
+                              learned=learned, r=policy.habit_share, frequencies=frequencies)
     else:
-        rho = policy.rule_base_reliability(user.feedbacks)
-        h = policy.habit_trust(user.feedbacks)
-        for inst in instances:
-            made = _yielding_evidence(inst, objects, marginals, priors, rho, s, user, learned,
-                                      h)
-            if made is not None:
-                applicable.append((inst, *made))
+        evidence_of = partial(_yielding_evidence, objects=objects, marginals=marginals,
+                              priors=priors, rho=policy.rule_base_reliability(user.feedbacks),
+                              s=s, user=user, learned=learned,
+                              h=policy.habit_trust(user.feedbacks))
+    applicable = []
+    for inst in instances:
+        made = evidence_of(inst)
+        if made is not None:
+            applicable.append((inst, *made))
     # Which candidate the user means: Dempster's rule on the group's frame, whose contour is
-    # the product of the choice sources' contours (Pl of the habit, OT and OA antecedents),
+    # the product of the choice sources' contours (Pl of the frequency, habit, OT and OA),
     # normalised over the candidates (the plausibility transform). The detections say
     # whether the scene is as seen, not which candidate: they stay antecedents of the
     # candidate, outside the normalisation (else a faint object would look certain).

@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from intent.harness.experiments.replications import EARLY_GAIN, ORACLE_TOLERANCE
+from intent.reasoning.policy import DEFAULT_MODE
 
 #: Paper Table 12 (SPEC §6.3's reconstruction): mean interactions after full training.
 PAPER_TABLE_12 = {
@@ -135,7 +136,7 @@ def render(results: dict, settings: dict) -> str:
              f"test; Eq. 2 with α = {settings['alpha']}, w_i = 1/(i+1), i = 1 "
              f"{'the most recent' if settings['order'] == 'recent-first' else 'the oldest'} "
              "feedback, initial p = 0.1.", "",
-             f"E3 is the fused ranking under the `{settings.get('policy', 'frequencies')}` "
+             f"E3 is the fused ranking under the `{settings.get('policy', DEFAULT_MODE)}` "
              "evidence policy (the default: the user's own frequencies since the user last "
              "changed, found across all of the user's answers, with the rule base's "
              "affordances discounted by the user's current evidence, `docs/ds.md`) on the "
@@ -153,7 +154,7 @@ def render(results: dict, settings: dict) -> str:
         if m not in ab["single"]:
             continue
         ps, pm = PAPER_TABLE_12["single"].get(m), PAPER_TABLE_12["multi"].get(m)
-        what = DESCRIPTIONS[m].format(policy=settings.get("policy", "frequencies"),
+        what = DESCRIPTIONS[m].format(policy=settings.get("policy", DEFAULT_MODE),
                                       learner=settings.get("learner", "eq2"))
         lines.append(f"| {m} | {what} | {_ms(ab['single'][m])} | "
                      f"{'–' if ps is None else ps} | {_ms(ab['multi'].get(m))} | "
