@@ -135,6 +135,33 @@ def test_full_run_writes_every_figure_and_the_report(full_run):
         "subject1.csv", "subject2.csv", "subject3.csv"]
 
 
+def test_replications_write_no_subjects_they_did_not_measure(tmp_path):
+    """replications measures its own seeds' subjects only: it writes no subjects/ (those of
+    --seed would be data it never used); an experiment on the configured stream writes them."""
+    small = ("--subjects", "1", "--records-per-group", "16", "--no-progress", "--json")
+    out = intent("experiment", "replications", "--replications", "1", "--replication-seed",
+                 "100", "--out", tmp_path / "rep", *small)
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["seeds"] == [100]
+    assert (tmp_path / "rep" / "replications.json").exists()
+    assert not (tmp_path / "rep" / "subjects").exists()
+    out = intent("experiment", "ablation", "--out", tmp_path / "abl", *small)
+    assert out.returncode == 0, out.stderr
+    assert [p.name for p in (tmp_path / "abl" / "subjects").iterdir()] == ["subject1.csv"]
+
+
+def test_the_report_describes_the_policy_that_ran(tmp_path):
+    from intent.reasoning.policy import MECHANISMS
+    out = intent("experiment", "all", "--policy", "yielding", "--subjects", "1",
+                 "--records-per-group", "16", "--replications", "1", "--replication-seed",
+                 "100", "--no-progress", "--out", tmp_path)
+    assert out.returncode == 0, out.stderr
+    report = (tmp_path / "report.md").read_text()
+    assert "under the `yielding` evidence policy, which " + MECHANISMS["yielding"] in report
+    assert "(the default)" not in report
+    assert MECHANISMS["frequencies"] not in report      # not the default's mechanism
+
+
 def test_lr_sweep_follows_the_learning_rate(full_run):
     lr = full_run[0]["lr"]
     assert lr["group"] == "knife" and lr["task"] == "use"

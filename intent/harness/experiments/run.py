@@ -104,7 +104,7 @@ class Context:
 # -- the stream ---------------------------------------------------------------------------
 
 def build_stream(config: Config) -> list[SubjectData]:
-    """The records files in order, or the simulated subjects (written to ``out``)."""
+    """The records files in order, or the simulated subjects of ``config.seed``."""
     if config.records:
         stream = []
         for path in config.records:
@@ -118,8 +118,6 @@ def build_stream(config: Config) -> list[SubjectData]:
     for index, subject in enumerate(simulated.subjects(config.n_subjects)):
         records = simulated.generate(subject, config.seed, index, config.records_per_group)
         stream.append(SubjectData(subject.name, records, subject.distributions))
-        if config.out is not None:
-            write_records(Path(config.out) / "subjects" / f"{subject.name}.csv", records)
     return stream
 
 
@@ -342,12 +340,17 @@ def run_experiment(name: str, config: Config) -> dict:
 
 
 def write_outputs(name: str, result: dict, config: Config, ctx: Context) -> list[Path]:
-    """PNG figures and JSON per experiment; ``all`` adds report.md."""
+    """PNG figures and JSON per experiment; ``all`` adds report.md. The simulated subjects
+    the experiment measured go to ``subjects/`` as records files; ``replications`` measures
+    only its own seeds' subjects (regenerated from the seeds), so it writes none."""
     from intent.harness.experiments import figures, report
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
     parts = result if name == "all" else {name: result}
     written = []
+    if not config.records and name != "replications":
+        written += [write_records(out / "subjects" / f"{s.name}.csv", s.records)
+                    for s in ctx.stream]
     for part, data in parts.items():
         path = out / f"{part}.json"
         path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
