@@ -115,6 +115,36 @@ def test_full_run_shows_the_issue_claims(full_run):
     assert ab["single"]["E3"]["mean"] <= ab["single"]["E2"]["mean"]
 
 
+def test_the_expected_counts_are_the_tests_without_its_noise(full_run):
+    """In expectation under the truth the oracle's count is the first subject's own
+    distributions ranked (Σ_i i·p_(i), the mean over the groups): the same after every
+    length, on every seed and in the time-steps experiment."""
+    from intent.harness.experiments import subjects as sim
+    result, _ = full_run
+    first = sim.subjects(3)[0]
+
+    def ranked(dist):
+        return sum(i * p for i, p in enumerate(sorted(dist.values(), reverse=True), start=1))
+
+    rep, ts = result["replications"], result["timesteps"]
+    for kind, size in (("single", 1), ("multi", 2)):
+        groups = [ranked(d) for g, d in first.distributions.items() if len(g) == size]
+        oracle = sum(groups) / len(groups)
+        for length in ("5", "15", "50", "full"):
+            assert rep[kind]["expected"]["oracle"][length]["mean"] == pytest.approx(oracle)
+            assert rep[kind]["expected"]["oracle"][length]["std"] == pytest.approx(0, abs=1e-12)
+            assert ts["expected"][kind]["oracle"][length] == pytest.approx(oracle)
+            # nothing beats the truth in expectation
+            for m in ("E2", "E3", "E2[changepoint]"):
+                assert rep[kind]["expected"][m][length]["mean"] >= oracle - 1e-9, (kind, m)
+        paired = rep[kind]["fusion"]["E3 - E2, expected under the truth"]
+        assert set(paired) == {"5", "15", "50", "full"} and paired["5"]["seeds"] == 3
+        claims = {c["claim"] for c in rep[kind]["fusion"]["claims"]}
+        assert "E3 <= 0.90 * E2 after 5, expected under the truth" in claims
+    # single objects after 5 steps: the default E3 below E2 in expectation on every seed
+    assert rep["single"]["fusion"]["E3 - E2, expected under the truth"]["5"]["lower"] == 3
+
+
 def test_full_run_writes_every_figure_and_the_report(full_run):
     result, out_dir = full_run
     for name in ("fig7_habits_single", "fig8_habits_multi", "fig9_timesteps", "fig10_lr",

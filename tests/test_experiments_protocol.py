@@ -32,7 +32,8 @@ import pytest
 from intent.errors import IntentError
 from intent.harness.experiments.methods import (ActionOnly, Frequency, Fused, Oracle, RandomOrder,
                                         TaskOnly)
-from intent.harness.experiments.protocol import SubjectData, evaluate, learn
+from intent.harness.experiments.protocol import (SubjectData, evaluate, expected,
+                                                  expected_interactions, learn)
 from intent.harness.experiments.records import read_records
 
 DATA = Path(__file__).parent / "data"
@@ -227,6 +228,26 @@ def test_rounds_differ_only_in_tie_breaking(kb, tiny):
     assert set(grasp) == {3, 4, 5} and min(grasp.values()) > 40     # roughly uniform
     assert evaluate(Frequency(), kb, tiny, rounds=5, seed=0) == \
         evaluate(Frequency(), kb, tiny, rounds=5, seed=0)
+
+
+def test_the_expected_count_is_the_tests_mean_without_its_noise(kb, tiny):
+    # 1 + h + k/2: two higher and three tying with the target -> 1 + 2 + 3/2
+    assert expected_interactions({"a": 3, "b": 2, "t": 1, "c": 1, "d": 1, "e": 1}, "t") == 4.5
+    assert expected_interactions({"t": 1.0, "x": 1.0 - 1e-13}, "t") == 1.5   # float noise ties
+    with pytest.raises(IntentError, match="not among the 2 candidates"):
+        expected_interactions({"a": 1, "b": 2}, "t")
+    # the oracle's distribution here is the test records' own: grasp 1/2, use 1/2. From the
+    # counts above: E2 after training grasp {3, 4, 5} (mean 4) and use 1; at step 0 every
+    # task ties (mean 3); after one step grasp {2..5} (3.5) and use 1; the paper's E3 grasp
+    # {2, 3} and use 1; the oracle ties grasp and use first (1.5 each).
+    assert expected(TaskOnly(), kb, tiny) == pytest.approx(0.5 * 4 + 0.5 * 1)
+    assert expected(TaskOnly(), kb, tiny, 0) == pytest.approx(3.0)
+    assert expected(TaskOnly(), kb, tiny, 1) == pytest.approx(0.5 * 3.5 + 0.5 * 1)
+    assert expected(Fused("point"), kb, tiny) == pytest.approx(0.5 * 2.5 + 0.5 * 1)
+    assert expected(Oracle(), kb, tiny) == pytest.approx(1.5)
+    # and it is what the test's rounds average to
+    values = evaluate(TaskOnly(), kb, tiny, rounds=4000, seed=5)
+    assert sum(values) / len(values) == pytest.approx(2.5, abs=0.03)
 
 
 def test_habit_switching_carries_the_learner_over(kb):

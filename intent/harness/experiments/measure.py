@@ -7,6 +7,8 @@ For every subject of the stream and every group, :func:`measure` counts
   before it was learned;
 * ``steps`` — the test records after each of the training lengths ``lengths`` (the
   paper's Fig. 9: 5, 15, 50; ``"full"`` = all of the group's training records),
+* ``expected`` — per group, the test's count after each length in expectation under the
+  oracle's distribution (:func:`intent.harness.experiments.protocol.expected`),
 
 kept per kind (``single``: one-object groups, ``multi``: pairs), per group and per subject.
 The ablation, the time-steps experiment and every seed of the replications read their
@@ -16,7 +18,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from intent.harness.experiments.protocol import SubjectRun, evaluate, training_interactions
+from intent.harness.experiments.protocol import (SubjectRun, evaluate, expected,
+                                                  training_interactions)
 from intent.harness.experiments.records import format_group
 
 KINDS = ("single", "multi")
@@ -43,6 +46,8 @@ class Measured:
         default_factory=lambda: {k: {} for k in KINDS})
     #: per subject of the stream, in order: kind -> length label -> counts
     steps: list[dict[str, dict[str, list[int]]]] = field(default_factory=list)
+    #: per subject, in order: kind -> length label -> one expected count per group
+    expected: list[dict[str, dict[str, list[float]]]] = field(default_factory=list)
 
 
 def length_labels(lengths) -> list[str]:
@@ -58,6 +63,7 @@ def measure(ctx, variant, *, seed: int, lengths=(5, 15, 50, FULL)) -> Measured:
     out = Measured(variant.name)
     for run in runs:
         subject_steps = {k: {label: [] for label in length_labels(lengths)} for k in KINDS}
+        subject_expected = {k: {label: [] for label in length_labels(lengths)} for k in KINDS}
         for kind, groups in kinds(run):
             subject = []
             for g in groups:
@@ -70,9 +76,11 @@ def measure(ctx, variant, *, seed: int, lengths=(5, 15, 50, FULL)) -> Measured:
                     subject_steps[kind][str(length)] += (
                         values if step is None else
                         evaluate(method, kb, g, step, rounds=rounds, seed=seed))
+                    subject_expected[kind][str(length)].append(expected(method, kb, g, step))
             out.test[kind] += subject
             out.per_subject[kind][run.name] = subject
         out.steps.append(subject_steps)
+        out.expected.append(subject_expected)
     return out
 
 

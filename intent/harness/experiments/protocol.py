@@ -45,8 +45,8 @@ Group = tuple[str, ...]
 TIE_DECIMALS = 12
 
 
-def interactions(scores: Mapping, target, rng: random.Random) -> int:
-    """Proposals until ``target`` comes up, ranking by ``scores``, ties uniformly at random."""
+def placed(scores: Mapping, target) -> tuple[int, int]:
+    """``(h, k)``: the candidates scoring strictly higher than ``target``, and tying with it."""
     if target not in scores:
         raise IntentError(f"target {target!r} is not among the {len(scores)} candidates")
     t = round(scores[target], TIE_DECIMALS)
@@ -59,7 +59,19 @@ def interactions(scores: Mapping, target, rng: random.Random) -> int:
             higher += 1
         elif s == t:
             ties += 1
+    return higher, ties
+
+
+def interactions(scores: Mapping, target, rng: random.Random) -> int:
+    """Proposals until ``target`` comes up, ranking by ``scores``, ties uniformly at random."""
+    higher, ties = placed(scores, target)
     return 1 + higher + (rng.randrange(ties + 1) if ties else 0)
+
+
+def expected_interactions(scores: Mapping, target) -> float:
+    """The mean of :func:`interactions` over the tie's random order: ``1 + h + k/2``."""
+    higher, ties = placed(scores, target)
+    return 1 + higher + ties / 2
 
 
 def tie_rng(seed: int, *labels) -> random.Random:
@@ -218,6 +230,19 @@ def evaluate(method: Method, kb: KnowledgeBase, run: GroupRun, step: int | None 
     return out
 
 
+def expected(method: Method, kb: KnowledgeBase, run: GroupRun,
+             step: int | None = None) -> float:
+    """The test's count in expectation at training step ``step`` (None: after the full
+    training): each task weighted by the oracle's distribution ``run.truth``, ties by their
+    mean — what :func:`evaluate` averages to over test records drawn from the truth and
+    every tie-breaking, without the noise of the 10 records actually drawn."""
+    t = len(run.train) if step is None else min(int(step), len(run.train))
+    know = kb.group(run.group)
+    scores = method.scores(know, run.states[t])
+    return math.fsum(p * expected_interactions(scores, method.target(know, task))
+                     for task, p in run.truth.items() if p > 0)
+
+
 def training_interactions(method: Method, kb: KnowledgeBase, run: GroupRun, *,
                           seed: int = 0) -> list[int]:
     """The count of each training record, predicted from the state before it was learned."""
@@ -238,6 +263,6 @@ def summary(values: Iterable[float]) -> dict:
     return {"mean": mean, "std": std, "n": n}
 
 
-__all__ = ["TIE_DECIMALS", "interactions", "tie_rng", "SubjectData", "GroupRun",
-           "SubjectRun", "learner_habits", "learn", "evaluate",
+__all__ = ["TIE_DECIMALS", "placed", "interactions", "expected_interactions", "tie_rng", "SubjectData", "GroupRun",
+           "SubjectRun", "learner_habits", "learn", "evaluate", "expected",
            "training_interactions", "summary"]

@@ -6,11 +6,13 @@ subjects, records and tie-breaking seed for every method of a seed). Everything 
 on the per-seed entries that :func:`seed_entry` makes from the measured counts:
 
     {"seed": s, "single": {method: {"test", "training"}}, "multi": {...},
-     "steps": {kind: {method: {"5", "15", "50", "full"}}}}
+     "steps": {kind: {method: {"5", "15", "50", "full"}}}, "expected": {...}}
 
 ``test`` is the mean over the stream's test records after full training, ``training`` the
 mean lived interaction, ``steps`` the first subject's test means after each training length
-(initial learning, the paper's Fig. 9 setting).
+(initial learning, the paper's Fig. 9 setting), ``expected`` the same in expectation under
+the oracle's distribution (no test-record noise; the mean over the groups of
+:func:`intent.harness.experiments.protocol.expected`).
 """
 from __future__ import annotations
 
@@ -40,19 +42,23 @@ def seed_entry(seed: int, measured: Mapping[str, Measured]) -> dict:
                        for name, m in measured.items()}
         entry["steps"][kind] = {name: {label: _mean(v) for label, v in m.steps[0][kind].items()}
                                 for name, m in measured.items() if m.steps}
+        entry.setdefault("expected", {})[kind] = {
+            name: {label: _mean(v) for label, v in m.expected[0][kind].items()}
+            for name, m in measured.items() if m.expected}
     return entry
 
 
 def paired(per_seed: Sequence[dict], kind: str, a: str, b: str, what: str = "training",
-           length: str | None = None) -> dict:
+           length: str | None = None, source: str = "steps") -> dict:
     """``a − b`` per seed: summary of the differences, seeds where a is lower / equal.
 
     ``what``: ``"test"`` or ``"training"``; with ``length`` the first subject's test after
-    that training length instead.
+    that training length instead, measured (``source="steps"``) or in expectation under
+    the truth (``source="expected"``).
     """
     def value(entry, name):
         if length is not None:
-            return entry["steps"][kind][name][length]
+            return entry[source][kind][name][length]
         return entry[kind][name][what]
 
     diffs = [value(e, a) - value(e, b) for e in per_seed
@@ -108,6 +114,17 @@ def fusion_claims(per_seed: Sequence[dict], kind: str, lengths: Sequence[str]) -
     claim(f"E3 <= {1 + ORACLE_TOLERANCE:.2f} * oracle after full training",
           sum(e[kind]["E3"]["test"] <= (1 + ORACLE_TOLERANCE) * e[kind]["oracle"]["test"]
               + 1e-12 for e in per_seed))
+
+    def expected(e, name, length):
+        return e["expected"][kind][name][length]
+
+    for length in lengths:
+        claim(f"E3 <= E2 after {length}, expected under the truth",
+              sum(expected(e, "E3", length) <= expected(e, "E2", length) + 1e-12
+                  for e in per_seed))
+    claim(f"E3 <= {1 - EARLY_GAIN:.2f} * E2 after {first}, expected under the truth",
+          sum(expected(e, "E3", first) <= (1 - EARLY_GAIN) * expected(e, "E2", first) + 1e-12
+              for e in per_seed))
     return out
 
 
@@ -135,9 +152,11 @@ def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
                                        for e in per_seed),
             "E3 < E2": sum(e[kind]["E3"]["test"] < e[kind]["E2"]["test"] for e in per_seed),
         }
-        steps = {name: {label: summary(e["steps"][kind][name][label] for e in per_seed)
-                        for label in lengths}
-                 for name in per_seed[0]["steps"].get(kind, {})}
+        steps, expected = ({name: {label: summary(e[source][kind][name][label]
+                                                  for e in per_seed)
+                                   for label in lengths}
+                            for name in per_seed[0][source].get(kind, {})}
+                           for source in ("steps", "expected"))
         numeric = [label for label in lengths if label.isdigit()]
         if numeric and per_seed[0][kind]["E2"]["test"] is not None:
             first, last = numeric[0], numeric[-1]
@@ -156,6 +175,9 @@ def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
                             "full": paired(per_seed, kind, "E3", "E2", "test"),
                             **{label: paired(per_seed, kind, "E3", "E2", length=label)
                                for label in lengths}},
+                "E3 - E2, expected under the truth": {
+                    label: paired(per_seed, kind, "E3", "E2", length=label, source="expected")
+                    for label in lengths},
             }
             best = fusion["best_other"]
             if best is not None:
@@ -163,7 +185,7 @@ def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
                                           "full": paired(per_seed, kind, "E3", best, "test")}
             fusion["E3 - oracle"] = {"full": paired(per_seed, kind, "E3", "oracle", "test")}
         result[kind] = {"methods": agg, "claims_hold": claims, "n_seeds": len(per_seed),
-                        "steps": steps, "fusion": fusion}
+                        "steps": steps, "expected": expected, "fusion": fusion}
     return result
 
 

@@ -213,6 +213,16 @@ def render(results: dict, settings: dict) -> str:
         for m, by_step in ts.get(kind, {}).items():
             lines.append(f"| {m} | {kind} | "
                          + " | ".join(_ms(by_step.get(s)) for s in steps) + " |")
+    if ts.get("expected"):
+        lines += ["", "In expectation under the oracle's distribution (each task weighted by "
+                  "its true probability, ties by their mean; the mean over the groups):", "",
+                  "| method | kind | " + " | ".join(f"after {s}" for s in steps) + " |",
+                  "|---|---|" + "---|" * len(steps)]
+        for kind in ("single", "multi"):
+            for m, by_step in ts["expected"][kind].items():
+                lines.append(f"| {m} | {kind} | " + " | ".join(
+                    "–" if by_step.get(s) is None else f"{by_step[s]:.3f}" for s in steps)
+                    + " |")
 
     lines += _lr_section(lr)
     lines += replications_section(results.get("replications"))
@@ -275,13 +285,19 @@ def replications_section(rep: dict | None) -> list[str]:
             cells += [_ms(e.get("test")), _ms(e.get("training"))]
         lines.append(f"| {m} | " + " | ".join(cells) + " |")
     steps = list(next(iter(rep["single"].get("steps", {}).values()), {}))
-    if steps:
-        lines += ["", f"Initial learning (the first subject) over the seeds: test interactions "
-                  f"after {', '.join(steps)} training steps (mean ± sd over seeds).", "",
+    tables = (("steps", "Initial learning (the first subject) over the seeds: test "
+               f"interactions after {', '.join(steps)} training steps (mean ± sd over seeds)."),
+              ("expected", "The same in expectation under the oracle's distribution (each "
+               "task weighted by its true probability, ties by their mean: the test without "
+               "the noise of its 10 records per group; mean ± sd over seeds)."))
+    for source, text in tables:
+        if not steps or not rep["single"].get(source):
+            continue
+        lines += ["", text, "",
                   "| method | kind | " + " | ".join(f"after {s}" for s in steps) + " |",
                   "|---|---|" + "---|" * len(steps)]
         for kind in ("single", "multi"):
-            for m, by_step in rep[kind]["steps"].items():
+            for m, by_step in rep[kind][source].items():
                 if m in ("E1", "random"):
                     continue
                 lines.append(f"| {m} | {kind} | "
@@ -331,6 +347,8 @@ def _fusion_section(rep: dict, steps: list[str], n: int) -> list[str]:
             for what, d in rows.items():
                 label = {"lived": "lived", "full": "test after full training"}.get(
                     what, f"test after {what} (first subject)")
+                if name.endswith("expected under the truth"):
+                    label = f"after {what} (first subject)"
                 lines.append(f"| {name} | {kind} | {label} | {_pm(d)} | {d['lower']}/{n} | "
                              f"{d['equal']}/{n} |")
     lines += ["", "| fusion claim | single | multi |", "|---|---|---|"]

@@ -178,7 +178,9 @@ def timesteps_experiment(ctx: Context, counts: dict | None = None) -> dict:
     """Fig. 9: test interactions after 5, 15, 50 training steps and after all of them (E2,
     E3, every learner and policy, the oracle and the frequency baseline).
 
-    ``all`` pools the single objects and the groups. ``counts``: already measured variants.
+    ``all`` pools the single objects and the groups; ``expected`` is each kind's mean over
+    its groups of the test's count in expectation under the oracle's distribution.
+    ``counts``: already measured variants.
     """
     ctx.label("timesteps")
     cfg = ctx.config
@@ -188,6 +190,7 @@ def timesteps_experiment(ctx: Context, counts: dict | None = None) -> dict:
     base = ctx.runs()
     # A step past a group's training records means "after all of them" (see train_sizes).
     per_subject = [{"subject": run.name, "single": {}, "multi": {}, "all": {},
+                    "expected": {"single": {}, "multi": {}},
                     "train_sizes": {format_group(g): len(r.train)
                                     for g, r in run.groups.items()}}
                    for run in base]
@@ -198,13 +201,15 @@ def timesteps_experiment(ctx: Context, counts: dict | None = None) -> dict:
             for kind in ("single", "multi"):
                 entry[kind][variant.name] = {label: summary(by_kind[kind][label])
                                              for label in labels}
+                entry["expected"][kind][variant.name] = {
+                    label: summary(m.expected[k][kind][label])["mean"] for label in labels}
             entry["all"][variant.name] = {
                 label: summary(by_kind["single"][label] + by_kind["multi"][label])
                 for label in labels}
     first = per_subject[0]
     return {"experiment": "timesteps", "steps": list(cfg.steps), "lengths": labels,
             "rounds": cfg.rounds, "subject": first["subject"], "single": first["single"],
-            "multi": first["multi"], "all": first["all"],
+            "multi": first["multi"], "all": first["all"], "expected": first["expected"],
             "train_sizes": first["train_sizes"], "per_subject": per_subject}
 
 
