@@ -114,3 +114,69 @@ def test_the_default_policy_gives_way_to_what_the_user_accepts():
         point.feedback(scene, "pass" if k % 5 else "use")
     assert point.rank(scene)[0]["task"] == "pass"           # Eq. 2 alone gets there too,
     assert point.rank(scene)[0]["bel"] < reasoner.rank(scene)[0]["bel"]  # less sure
+
+
+# A second way to pass a knife, added to a copy of the rule base by a rule file edit only
+# (the stock rule base has one sequence per task, SPEC §4, which `intent lint` checks).
+PASS_BY_HANDLE = """
+% r90: pass a knife-like tool by its handle, the blade toward the user.
+fusion(r90, pass, [O],
+       [part(O, holdingPart)],
+       [act(O, holdingPart, grasp)],
+       [step(grasp, O, holdingPart, none), step(handOver, O, none, none)],
+       [0.8, 1.0],
+       [e1(grasp, O, holdingPart)]) :-
+    has_part(O, holdingPart), has_part(O, cuttingPart).
+"""
+KNIFE_SCENE = {"objects": [{"name": "knife", "confidence": 1.0}]}
+
+
+@pytest.fixture
+def two_ways_to_pass(tmp_path, logic_dir):
+    import shutil
+    copy = tmp_path / "logic"
+    shutil.copytree(logic_dir, copy)
+    with open(copy / "fusion.pl", "a", encoding="utf-8") as f:
+        f.write(PASS_BY_HANDLE)
+    return copy
+
+
+def passes(reasoner):
+    return [c["rule"] for c in reasoner.rank(KNIFE_SCENE) if c["task"] == "pass"]
+
+
+def answer_with(reasoner, rule):
+    """The user refuses every proposal until ``rule``'s candidate and accepts it."""
+    ranked = reasoner.rank(KNIFE_SCENE)
+    at = [c["rule"] for c in ranked].index(rule)
+    reasoner.feedback(KNIFE_SCENE, ranked[at], refused=ranked[:at])
+
+
+def test_the_users_way_of_passing_is_learned_from_same_task_refusals(two_ways_to_pass,
+                                                                       tmp_path):
+    from intent.reasoner import Reasoner
+    reasoner = Reasoner(two_ways_to_pass, profile=tmp_path / "u.json", seed=0)
+    # the rule base's order: grasp holdingPart 0.95 before grasp cuttingPart 0.3 (oa.pl)
+    assert passes(reasoner) == ["r90", "r7"]
+    # a user who takes the knife by the blade: the handle way refused while it comes first
+    lead = None
+    for k in range(1, 16):
+        answer_with(reasoner, "r7")
+        if lead is None and passes(reasoner)[0] == "r7":
+            lead = k
+    assert lead is not None and lead <= 6, lead
+    counts = reasoner.preferences.counts("knife")
+    assert counts[BLADE] == (15, 0)
+    assert counts[HOLD] == (0, lead)          # refused only while it was proposed first
+    # the profile keeps it: a reopened one scores as the Reasoner that learned it (ties,
+    # here place and grasp, are broken at random)
+    again = Reasoner(two_ways_to_pass, profile=tmp_path / "u.json", seed=0)
+    assert {c["rule"]: c["mu"] for c in again.rank(KNIFE_SCENE)} == \
+        {c["rule"]: c["mu"] for c in reasoner.rank(KNIFE_SCENE)}
+    assert passes(again) == ["r7", "r90"]
+    # the paper's fixed-interval fusion never learns the way: its part-actions stay the
+    # rule base's marginals whatever the user refuses
+    point = Reasoner(two_ways_to_pass, seed=0, policy="point")
+    for _ in range(15):
+        answer_with(point, "r7")
+    assert passes(point) == ["r90", "r7"]
