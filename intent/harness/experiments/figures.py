@@ -248,7 +248,8 @@ def replications_figure(data: dict, out: Path) -> list[Path]:
 
 def fusion_figure(data: dict, out: Path) -> list[Path]:
     """E3 − E2 and E3[point] − E2 per seed after each training length and lived (dots),
-    their mean (bar): below 0 the fusion needs fewer interactions than the habits alone."""
+    their mean (bar), the mean in expectation under the truth (diamonds): below 0 the fusion
+    needs fewer interactions than the habits alone."""
     per_seed = data.get("per_seed") or []
     if not per_seed or "steps" not in per_seed[0]:
         return []
@@ -271,6 +272,12 @@ def fusion_figure(data: dict, out: Path) -> list[Path]:
                    edgecolor="k", lw=0.4, alpha=0.8, label=f"{name} − E2")
             for x, d in zip(xs, diffs):
                 ax.scatter([x] * len(d), d, color="k", s=7, zorder=3)
+            if "expected" in per_seed[0]:     # the same without the test records' noise
+                expected = [sum(e["expected"][kind][name][n] - e["expected"][kind]["E2"][n]
+                                for e in per_seed) / len(per_seed) for n in lengths]
+                ax.scatter(xs[:len(lengths)], expected, marker="D", s=28, color="#d62728",
+                           edgecolor="k", lw=0.4, zorder=4,
+                           label=None if j else "in expectation under the truth (mean)")
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_xticks(range(len(labels)))
         ax.set_xticklabels(labels, fontsize=8)
