@@ -181,7 +181,8 @@ def test_replications_write_no_subjects_they_did_not_measure(tmp_path):
 
 
 def test_the_report_describes_the_policy_that_ran(tmp_path):
-    from intent.reasoning.policy import MECHANISMS
+    from intent.reasoning.policy import MECHANISMS, MODES
+    assert set(MECHANISMS) == set(MODES)                 # every policy can be described
     out = intent("experiment", "all", "--policy", "yielding", "--subjects", "1",
                  "--records-per-group", "16", "--replications", "1", "--replication-seed",
                  "100", "--no-progress", "--out", tmp_path)

@@ -70,23 +70,6 @@ from intent.errors import IntentError
 MODES = ("point", "reliability", "yielding", "shared", "frequencies")
 #: What ``EvidencePolicy()`` is.
 DEFAULT_MODE = "frequencies"
-#: What each policy does once the user's habits are learned, in one sentence (reports).
-MECHANISMS = {
-    "point": "ranks by Bel = 0.8 · p(task) · Π p(action) · Π confidences, the learned "
-             "habit times a fixed affordance factor per task",
-    "reliability": "discounts every source by its reliability, a habit's growing with its "
-                   "feedbacks, so the fixed affordance factors weaken but stay",
-    "yielding": "discounts the rule base's OT prior and OA marginals by κ/(κ + n) as the "
-                "group's feedbacks n grow, so the learned habit orders the tasks and every "
-                "part-action the user confirmed no longer counts against its sequence",
-    "shared": "splits one unit of trust between the rule base, κ/(κ + n), and the learned "
-              "habit, the rest, so a habit from few answers only reorders near-ties",
-    "frequencies": "ranks by the user's own frequencies since the user last changed, the "
-                   "rule base's affordances discounted by κ_c/(κ_c + n̄) as the user's "
-                   "current evidence n̄ about the group grows and every part-action the "
-                   "user confirmed no longer counting against its sequence; the Eq. 2 habit "
-                   "at reliability 0.3 reorders only what the frequencies hold nearly equal",
-}
 
 
 @dataclass(frozen=True)
@@ -235,4 +218,25 @@ def yielded(p: float, reliability: float, accepted: int, refused: int,
     return min(bel, pl), pl
 
 
-__all__ = ["MODES", "DEFAULT_MODE", "MECHANISMS", "EvidencePolicy", "UserEvidence", "NO_USER", "yielded"]
+#: What each policy does once the user's habits are learned, in one sentence (reports).
+MECHANISMS = {
+    "point": "ranks by Bel = 0.8 · p(task) · Π p(action) · Π confidences, the learned "
+             "habit times a fixed affordance factor per task",
+    "reliability": "discounts every source by its reliability, a habit's growing with its "
+                   "feedbacks, so the fixed affordance factors weaken but stay",
+    "yielding": "discounts the rule base's OT prior and OA marginals by κ/(κ + n) as the "
+                "group's feedbacks n grow, so the learned habit orders the tasks and every "
+                "part-action the user confirmed no longer counts against its sequence",
+    "shared": "splits one unit of trust between the rule base, κ/(κ + n), and the learned "
+              "habit, the rest, so a habit from few answers only reorders near-ties",
+    "frequencies": "ranks by the user's own frequencies since the user last changed, the "
+                   "rule base's affordances discounted by κ_c/(κ_c + n̄) as the user's "
+                   "current evidence n̄ about the group grows and every part-action the "
+                   "user confirmed no longer counting against its sequence; the Eq. 2 habit "
+                   f"at reliability {EvidencePolicy.habit_share} reorders only what the "
+                   "frequencies hold nearly equal",
+}
+
+
+__all__ = ["MODES", "DEFAULT_MODE", "MECHANISMS", "EvidencePolicy", "UserEvidence", "NO_USER",
+           "yielded"]

@@ -263,6 +263,6 @@ def summary(values: Iterable[float]) -> dict:
     return {"mean": mean, "std": std, "n": n}
 
 
-__all__ = ["TIE_DECIMALS", "placed", "interactions", "expected_interactions", "tie_rng", "SubjectData", "GroupRun",
-           "SubjectRun", "learner_habits", "learn", "evaluate", "expected",
-           "training_interactions", "summary"]
+__all__ = ["TIE_DECIMALS", "placed", "interactions", "expected_interactions", "tie_rng",
+           "SubjectData", "GroupRun", "SubjectRun", "learner_habits", "learn", "evaluate",
+           "expected", "training_interactions", "summary"]
