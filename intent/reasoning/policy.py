@@ -220,8 +220,8 @@ def yielded(p: float, reliability: float, accepted: int, refused: int,
 
 #: What each policy does once the user's habits are learned, in one sentence (reports).
 MECHANISMS = {
-    "point": "ranks by Bel = 0.8 · p(task) · Π p(action) · Π confidences, the learned "
-             "habit times a fixed affordance factor per task",
+    "point": "ranks by Bel = Bel(rule) · p(task) · Π p(action) · Π confidences, the "
+             "learned habit times a fixed affordance factor per task",
     "reliability": "discounts every source by its reliability, a habit's growing with its "
                    "feedbacks, so the fixed affordance factors weaken but stay",
     "yielding": "discounts the rule base's OT prior and OA marginals by κ/(κ + n) as the "

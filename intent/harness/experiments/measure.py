@@ -18,8 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from intent.harness.experiments.protocol import (SubjectRun, evaluate, expected,
-                                                  training_interactions)
+from intent.harness.experiments.protocol import SubjectRun, tested, training_interactions
 from intent.harness.experiments.records import format_group
 
 KINDS = ("single", "multi")
@@ -67,16 +66,16 @@ def measure(ctx, variant, *, seed: int, lengths=(5, 15, 50, FULL)) -> Measured:
         for kind, groups in kinds(run):
             subject = []
             for g in groups:
-                values = evaluate(method, kb, g, rounds=rounds, seed=seed)
+                full = tested(method, kb, g, rounds=rounds, seed=seed)
+                values = full[0]
                 subject += values
                 out.per_group[kind].setdefault(format_group(g.group), []).extend(values)
                 out.lived[kind] += training_interactions(method, kb, g, seed=seed)
                 for length in lengths:
-                    step = None if length == FULL else length
-                    subject_steps[kind][str(length)] += (
-                        values if step is None else
-                        evaluate(method, kb, g, step, rounds=rounds, seed=seed))
-                    subject_expected[kind][str(length)].append(expected(method, kb, g, step))
+                    counts, mean = full if length == FULL else \
+                        tested(method, kb, g, length, rounds=rounds, seed=seed)
+                    subject_steps[kind][str(length)] += counts
+                    subject_expected[kind][str(length)].append(mean)
             out.test[kind] += subject
             out.per_subject[kind][run.name] = subject
         out.steps.append(subject_steps)

@@ -212,35 +212,38 @@ def _state(learner, know, counts, feedbacks, truth, preferences, user) -> State:
                  frequencies=user[0], current=user[1])
 
 
-def evaluate(method: Method, kb: KnowledgeBase, run: GroupRun, step: int | None = None,
-                      *, rounds: int = 5, seed: int = 0) -> list[int]:
-    """Interaction counts of the group's test records at training step ``step``.
-
-    ``step`` None = after the full training. ``rounds`` × ``len(run.test)`` counts, round by
-    round. A state is frozen during the test: test records teach nothing.
-    """
+def tested(method: Method, kb: KnowledgeBase, run: GroupRun, step: int | None = None,
+           *, rounds: int = 5, seed: int = 0) -> tuple[list[int], float]:
+    """The test at training step ``step`` (None = after the full training), the state scored
+    once: its interaction counts, ``rounds`` × ``len(run.test)`` round by round, and their
+    expectation under the oracle's distribution ``run.truth`` (each task weighted by its
+    true probability, ties by their mean: what the counts average to over test records
+    drawn from the truth and every tie-breaking, without the noise of the records actually
+    drawn). A state is frozen during the test: test records teach nothing."""
     t = len(run.train) if step is None else min(int(step), len(run.train))
     know = kb.group(run.group)
     scores = method.scores(know, run.states[t])
     targets = [method.target(know, r.task) for r in run.test]
-    out = []
+    counts = []
     for rnd in range(rounds):
         rng = tie_rng(seed, method.name, run.subject, format_group(run.group), t, rnd)
-        out.extend(interactions(scores, target, rng) for target in targets)
-    return out
+        counts.extend(interactions(scores, target, rng) for target in targets)
+    mean = math.fsum(p * expected_interactions(scores, method.target(know, task))
+                     for task, p in run.truth.items() if p > 0)
+    return counts, mean
+
+
+def evaluate(method: Method, kb: KnowledgeBase, run: GroupRun, step: int | None = None,
+             *, rounds: int = 5, seed: int = 0) -> list[int]:
+    """Interaction counts of the group's test records at training step ``step``
+    (:func:`tested`)."""
+    return tested(method, kb, run, step, rounds=rounds, seed=seed)[0]
 
 
 def expected(method: Method, kb: KnowledgeBase, run: GroupRun,
              step: int | None = None) -> float:
-    """The test's count in expectation at training step ``step`` (None: after the full
-    training): each task weighted by the oracle's distribution ``run.truth``, ties by their
-    mean — what :func:`evaluate` averages to over test records drawn from the truth and
-    every tie-breaking, without the noise of the 10 records actually drawn."""
-    t = len(run.train) if step is None else min(int(step), len(run.train))
-    know = kb.group(run.group)
-    scores = method.scores(know, run.states[t])
-    return math.fsum(p * expected_interactions(scores, method.target(know, task))
-                     for task, p in run.truth.items() if p > 0)
+    """The test's count in expectation at training step ``step`` (:func:`tested`)."""
+    return tested(method, kb, run, step, rounds=0)[1]
 
 
 def training_interactions(method: Method, kb: KnowledgeBase, run: GroupRun, *,
@@ -264,5 +267,5 @@ def summary(values: Iterable[float]) -> dict:
 
 
 __all__ = ["TIE_DECIMALS", "placed", "interactions", "expected_interactions", "tie_rng",
-           "SubjectData", "GroupRun", "SubjectRun", "learner_habits", "learn", "evaluate",
-           "expected", "training_interactions", "summary"]
+           "SubjectData", "GroupRun", "SubjectRun", "learner_habits", "learn", "tested",
+           "evaluate", "expected", "training_interactions", "summary"]

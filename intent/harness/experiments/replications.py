@@ -28,6 +28,8 @@ EARLY_GAIN = 0.10
 ORACLE_TOLERANCE = 0.03
 #: How many seeds out of the replications a per-seed claim must hold on (9 of 10).
 MOST = 0.9
+#: What names a comparison or claim made in expectation under the truth.
+EXPECTED = ", expected under the truth"
 
 
 def _mean(values) -> float | None:
@@ -36,13 +38,13 @@ def _mean(values) -> float | None:
 
 def seed_entry(seed: int, measured: Mapping[str, Measured]) -> dict:
     """The per-seed means of every measured variant (module docstring)."""
-    entry: dict = {"seed": seed, "steps": {}}
+    entry: dict = {"seed": seed, "steps": {}, "expected": {}}
     for kind in KINDS:
         entry[kind] = {name: {"test": _mean(m.test[kind]), "training": _mean(m.lived[kind])}
                        for name, m in measured.items()}
         entry["steps"][kind] = {name: {label: _mean(v) for label, v in m.steps[0][kind].items()}
                                 for name, m in measured.items() if m.steps}
-        entry.setdefault("expected", {})[kind] = {
+        entry["expected"][kind] = {
             name: {label: _mean(v) for label, v in m.expected[0][kind].items()}
             for name, m in measured.items() if m.expected}
     return entry
@@ -85,12 +87,22 @@ def fusion_claims(per_seed: Sequence[dict], kind: str, lengths: Sequence[str]) -
         out.append({"claim": text, "holds": holds, "of": of,
                     "needed": need if need is not None else of})
 
-    def at(e, name, length):
-        return e["steps"][kind][name][length]
+    def at(e, name, length, source="steps"):
+        return e[source][kind][name][length]
 
-    for length in lengths:
-        claim(f"E3 <= E2 after {length}",
-              sum(at(e, "E3", length) <= at(e, "E2", length) + 1e-12 for e in per_seed))
+    def every_length(source="steps", suffix=""):
+        for length in lengths:
+            claim(f"E3 <= E2 after {length}{suffix}",
+                  sum(at(e, "E3", length, source) <= at(e, "E2", length, source) + 1e-12
+                      for e in per_seed))
+
+    def early_gain(source="steps", suffix=""):
+        first = lengths[0]
+        claim(f"E3 <= {1 - EARLY_GAIN:.2f} * E2 after {first}{suffix}",
+              sum(at(e, "E3", first, source) <= (1 - EARLY_GAIN) * at(e, "E2", first, source)
+                  + 1e-12 for e in per_seed))
+
+    every_length()
     claim("E3 <= E2 after full training (all subjects)",
           sum(e[kind]["E3"]["test"] <= e[kind]["E2"]["test"] + 1e-12 for e in per_seed))
     need = math.ceil(MOST * n - 1e-9)
@@ -107,24 +119,12 @@ def fusion_claims(per_seed: Sequence[dict], kind: str, lengths: Sequence[str]) -
             claim(f"{twin} lived < {best} lived",
                   sum(e[kind][twin]["training"] < e[kind][best]["training"] - 1e-12
                       for e in per_seed), need=need)
-    first = lengths[0]
-    claim(f"E3 <= {1 - EARLY_GAIN:.2f} * E2 after {first}",
-          sum(at(e, "E3", first) <= (1 - EARLY_GAIN) * at(e, "E2", first) + 1e-12
-              for e in per_seed))
+    early_gain()
     claim(f"E3 <= {1 + ORACLE_TOLERANCE:.2f} * oracle after full training",
           sum(e[kind]["E3"]["test"] <= (1 + ORACLE_TOLERANCE) * e[kind]["oracle"]["test"]
               + 1e-12 for e in per_seed))
-
-    def expected(e, name, length):
-        return e["expected"][kind][name][length]
-
-    for length in lengths:
-        claim(f"E3 <= E2 after {length}, expected under the truth",
-              sum(expected(e, "E3", length) <= expected(e, "E2", length) + 1e-12
-                  for e in per_seed))
-    claim(f"E3 <= {1 - EARLY_GAIN:.2f} * E2 after {first}, expected under the truth",
-          sum(expected(e, "E3", first) <= (1 - EARLY_GAIN) * expected(e, "E2", first) + 1e-12
-              for e in per_seed))
+    every_length("expected", EXPECTED)
+    early_gain("expected", EXPECTED)
     return out
 
 
@@ -175,7 +175,7 @@ def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
                             "full": paired(per_seed, kind, "E3", "E2", "test"),
                             **{label: paired(per_seed, kind, "E3", "E2", length=label)
                                for label in lengths}},
-                "E3 - E2, expected under the truth": {
+                f"E3 - E2{EXPECTED}": {
                     label: paired(per_seed, kind, "E3", "E2", length=label, source="expected")
                     for label in lengths},
             }
@@ -189,5 +189,5 @@ def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
     return result
 
 
-__all__ = ["EARLY_GAIN", "ORACLE_TOLERANCE", "seed_entry", "paired", "best_other",
+__all__ = ["EARLY_GAIN", "ORACLE_TOLERANCE", "EXPECTED", "seed_entry", "paired", "best_other",
            "fusion_claims", "aggregate"]

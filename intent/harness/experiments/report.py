@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from intent.harness.experiments.replications import EARLY_GAIN, ORACLE_TOLERANCE
+from intent.harness.experiments.replications import EARLY_GAIN, EXPECTED, ORACLE_TOLERANCE
 from intent.reasoning.policy import DEFAULT_MODE, MECHANISMS
 
 #: Paper Table 12 (SPEC §6.3's reconstruction): mean interactions after full training.
@@ -347,7 +347,7 @@ def _fusion_section(rep: dict, steps: list[str], n: int) -> list[str]:
             for what, d in rows.items():
                 label = {"lived": "lived", "full": "test after full training"}.get(
                     what, f"test after {what} (first subject)")
-                if name.endswith("expected under the truth"):
+                if name.endswith(EXPECTED):
                     label = f"after {what} (first subject)"
                 lines.append(f"| {name} | {kind} | {label} | {_pm(d)} | {d['lower']}/{n} | "
                              f"{d['equal']}/{n} |")
