@@ -180,3 +180,23 @@ def test_the_users_way_of_passing_is_learned_from_same_task_refusals(two_ways_to
     for _ in range(15):
         answer_with(point, "r7")
     assert passes(point) == ["r90", "r7"]
+
+
+def test_lint_reports_a_second_way_unless_asked_to_accept_it(two_ways_to_pass, capsys):
+    from intent.harness.cli import main
+    fusion = two_ways_to_pass / "fusion.pl"
+    assert main(["lint", "--logic", str(two_ways_to_pass), "--no-assets"]) == 1
+    out = capsys.readouterr().out.strip().splitlines()
+    assert len(out) == 1 and "task(pass, knife) has 2 fusion rules (r7, r90)" in out[0]
+    assert "--alternatives" in out[0]
+    assert main(["lint", "--logic", str(two_ways_to_pass), "--no-assets",
+                 "--alternatives"]) == 0
+    assert capsys.readouterr().out.startswith(f"{two_ways_to_pass}: ok")
+    # every other check still runs with the flag: an interval above 1 is reported
+    fusion.write_text(fusion.read_text().replace(
+        PASS_BY_HANDLE, PASS_BY_HANDLE.replace("[0.8, 1.0]", "[0.8, 1.2]")))
+    assert main(["lint", "--logic", str(two_ways_to_pass), "--no-assets",
+                 "--alternatives"]) == 1
+    line = capsys.readouterr().out.strip()
+    assert line.startswith("fusion.pl:") and "rule r90: interval [0.8, 1.2]" in line, line
+    assert "\n" not in line

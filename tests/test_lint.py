@@ -98,7 +98,8 @@ def test_two_fusion_rules_for_one_pair(logic_copy, capsys):
     problems = json.loads(out)["problems"]
     assert {"file": "ot.pl", "line": line_of(logic_copy / "ot.pl", "0.7::task(X, press"),
             "message": "task(press, remote) has 2 fusion rules (r24, r99); it needs exactly "
-                       "one"} in problems
+                       "one (--alternatives accepts ways of doing a task side by side)"} \
+        in problems
 
 
 def test_a_bad_rule_interval_and_a_missing_default_part(logic_copy, capsys):

@@ -41,10 +41,16 @@ def _short(message, limit: int = 300) -> str:
 
 
 class Linter:
-    """The checks of ``intent lint`` (SPEC §8), one method per kind of problem."""
+    """The checks of ``intent lint`` (SPEC §8), one method per kind of problem.
 
-    def __init__(self, rb):
+    ``alternatives`` accepts more than one fusion rule for a derivable (objects, task)
+    pair: ways of doing a task that the reasoner proposes side by side and learns between
+    from the user's answers. The stock rule base has exactly one (SPEC §4).
+    """
+
+    def __init__(self, rb, alternatives: bool = False):
         self.rb = rb
+        self.alternatives = alternatives
         self.problems: list[LintProblem] = []
 
     def add(self, rc_or_file, line_or_msg, message=None) -> None:
@@ -249,7 +255,8 @@ class Linter:
                          "(one e1(Action, Object, Part) per object)")
 
     def check_coverage(self) -> None:
-        """Every derivable (objects, task) pair has exactly one fusion instance.
+        """Every derivable (objects, task) pair has exactly one fusion instance (at least
+        one with :attr:`alternatives`).
 
         Derivability is computed with every object of the rule base attended at once with
         its default parts: task rules look at their own objects only, so each single
@@ -312,9 +319,10 @@ class Linter:
             if not rules:
                 self.add(rc, f"{label} is derivable but no fusion rule gives it an action "
                              "sequence")
-            elif len(rules) > 1:
+            elif len(rules) > 1 and not self.alternatives:
                 self.add(rc, f"{label} has {len(rules)} fusion rules ({', '.join(rules)}); "
-                             "it needs exactly one")
+                             "it needs exactly one (--alternatives accepts ways of doing a "
+                             "task side by side)")
 
 
 

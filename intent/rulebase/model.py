@@ -185,10 +185,14 @@ class RuleBase:
 
     # -- lint -----------------------------------------------------------------------------
 
-    def lint(self) -> list:
-        """Every problem of the rule base, as ``file:line: message`` (empty: clean)."""
+    def lint(self, alternatives: bool = False) -> list:
+        """Every problem of the rule base, as ``file:line: message`` (empty: clean).
+
+        ``alternatives``: accept more than one fusion rule for a task of the same objects
+        (:class:`intent.rulebase.lint.Linter`).
+        """
         from intent.rulebase.lint import Linter
-        return Linter(self).run()
+        return Linter(self, alternatives=alternatives).run()
 
     def __repr__(self) -> str:
         return (f"RuleBase({str(self.directory)!r}: {len(self.objects)} objects, "

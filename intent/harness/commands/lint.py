@@ -18,6 +18,10 @@ def add_arguments(parser) -> None:
     parser.add_argument("--no-assets", action="store_true",
                         help="do not check the robot's object assets against the default "
                              "parts")
+    parser.add_argument("--alternatives", action="store_true",
+                        help="accept more than one fusion rule for a task of the same "
+                             "objects (ways of doing it that the reasoner proposes and "
+                             "learns between); the stock rule base has exactly one")
 
 
 def asset_problems(rulebase, directory=None) -> list:
@@ -60,7 +64,7 @@ def run(args) -> int:
     from intent.rulebase import RuleBase
 
     rulebase = RuleBase.load(args.logic)
-    problems = rulebase.lint()
+    problems = rulebase.lint(alternatives=args.alternatives)
     if not args.no_assets:
         problems += asset_problems(rulebase)
     if not problems:
