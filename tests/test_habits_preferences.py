@@ -200,3 +200,21 @@ def test_lint_reports_a_second_way_unless_asked_to_accept_it(two_ways_to_pass, c
     line = capsys.readouterr().out.strip()
     assert line.startswith("fusion.pl:") and "rule r90: interval [0.8, 1.2]" in line, line
     assert "\n" not in line
+
+
+def test_why_names_every_way_of_the_task_in_rank_order(two_ways_to_pass):
+    from intent.reasoner import Reasoner
+    reasoner = Reasoner(two_ways_to_pass, seed=0)
+    ranked = reasoner.rank(KNIFE_SCENE)
+    ranks = {c["rule"]: k for k, c in enumerate(ranked, start=1) if c["task"] == "pass"}
+    answer = reasoner.why(KNIFE_SCENE, "pass")
+    assert [(w["rank"], w["rule"]) for w in answer["ways"]] == \
+        sorted((k, rule) for rule, k in ranks.items())
+    assert (answer["rank"], answer["rule"]) == (ranks["r90"], "r90")   # the best way leads
+    assert answer["explain"][0].startswith("r90 ")
+    assert answer["message"].endswith(f"its other ways: candidate {ranks['r7']} (rule r7, "
+                                      f"[Bel {ranked[ranks['r7'] - 1]['bel']:.3f}, Pl 1.000], "
+                                      f"μ {ranked[ranks['r7'] - 1]['mu']:.3f})")
+    # the stock rule base: one way, as before
+    stock = Reasoner(seed=0).why(KNIFE_SCENE, "pass")
+    assert [w["rule"] for w in stock["ways"]] == ["r7"] and "other ways" not in stock["message"]

@@ -14,7 +14,9 @@ The answer is one of six, checked in this order (the first that holds):
                        rule whose task and group size match is named with the parts it
                        needs that the objects lack (or that its body does not hold);
 ``proposed``           a candidate: its rank, [Bel, Pl], μ and the chain of evidence as
-                       ``intent rank --explain`` prints it.
+                       ``intent rank --explain`` prints it; with more than one fusion
+                       rule for the task (ways of doing it), every way's rank, rule and
+                       interval, the best way explained.
 """
 from __future__ import annotations
 
@@ -59,16 +61,23 @@ def why(reasoner, scene, task: str) -> dict:
     if (tuple(group), task) not in compiled.tasks_index:
         return {**base, "proposed": False, **_no_ot_rule(rb, group, task, label)}
     ranked = reasoner.rank_fused(scene)
-    for rank, c in enumerate(ranked, start=1):
-        if c.instance.task == task:
-            inst = c.instance
-            return {**base, "proposed": True, "reason": "proposed", "rank": rank,
-                    "rule": inst.rule, "bel": c.bel, "pl": c.pl, "mu": c.mu,
-                    "candidates": len(ranked), "explain": c.explain(),
-                    "message": f"{label} is candidate {rank} of {len(ranked)} (rule "
-                               f"{inst.rule}, [Bel {c.bel:.3f}, Pl {c.pl:.3f}], "
-                               f"μ {c.mu:.3f})"}
-    return {**base, "proposed": False, **_no_fusion(reasoner, scene, task, label)}
+    ways = [{"rank": rank, "rule": c.instance.rule, "bel": c.bel, "pl": c.pl, "mu": c.mu}
+            for rank, c in enumerate(ranked, start=1) if c.instance.task == task]
+    if not ways:
+        return {**base, "proposed": False, **_no_fusion(reasoner, scene, task, label)}
+    first = ways[0]
+    best = ranked[first["rank"] - 1]
+    message = f"{label} is candidate {first['rank']} of {len(ranked)} ({_way(first)})"
+    if len(ways) > 1:   # a rule base of one's own may give the task more than one sequence
+        message += "; its other ways: " + ", ".join(
+            f"candidate {w['rank']} ({_way(w)})" for w in ways[1:])
+    return {**base, "proposed": True, "reason": "proposed", **first,
+            "candidates": len(ranked), "ways": ways, "explain": best.explain(),
+            "message": message}
+
+
+def _way(way) -> str:
+    return f"rule {way['rule']}, [Bel {way['bel']:.3f}, Pl {way['pl']:.3f}], μ {way['mu']:.3f}"
 
 
 def _no_ot_rule(rb, group, task, label) -> dict:
