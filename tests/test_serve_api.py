@@ -287,6 +287,28 @@ def test_sentences_come_from_the_rule_base(tmp_path):
         read_phrases(RuleBase.load(logic))
 
 
+def test_a_second_way_of_the_task_is_said_by_its_differing_step(tmp_path, logic_dir):
+    """A rule base with two ways to pass a knife (tests/test_habits_preferences.py): the
+    two proposals read apart; the other tasks read as before."""
+    import shutil
+
+    from intent.reasoner import Reasoner
+    from test_habits_preferences import KNIFE_SCENE, PASS_BY_HANDLE
+    logic = tmp_path / "logic"
+    shutil.copytree(logic_dir, logic)
+    with open(logic / "fusion.pl", "a", encoding="utf-8") as f:
+        f.write(PASS_BY_HANDLE)
+    ranked = Reasoner(logic, seed=0).rank(KNIFE_SCENE)
+    phrases = read_phrases(RuleBase.load(logic))
+    said = {c["rule"]: sentence(c, phrases, ranked) for c in ranked}
+    assert said["r90"] == "Hand you the knife (grasp the knife's holding part)?"
+    assert said["r7"] == "Hand you the knife (grasp the knife's cutting part)?"
+    assert said["r2"] == "Use the knife?"
+    stock = Reasoner(seed=0).rank(KNIFE_SCENE)
+    assert [sentence(c, phrases, stock) for c in stock if c["task"] == "pass"] == \
+        ["Hand you the knife?"]
+
+
 def test_speech_is_a_wav_where_espeak_is_installed_and_a_404_where_not(tmp_path):
     speech = Speech()
     assert speech.available, "espeak-ng is not installed: apt-get install -y espeak-ng"

@@ -57,15 +57,43 @@ def read_phrases(rulebase) -> dict[tuple[str, int], str]:
     return out
 
 
-def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str]) -> str:
-    """The question for ``candidate`` (a SPEC §8 candidate dict: ``task``, ``objects``)."""
+def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str],
+             others: Sequence[Mapping] = ()) -> str:
+    """The question for ``candidate`` (a SPEC §8 candidate dict: ``task``, ``objects``).
+
+    ``others`` are the other candidates of the round: when one of them is the same task on
+    the same objects done another way (a rule base may give a task several fusion rules),
+    the question says this one's way, the first step where they differ
+    ("Hand you the knife (grasp the knife's cutting part)?").
+    """
     objects: Sequence[str] = candidate["objects"]
     text = phrases.get((candidate["task"], len(objects)))
     if text is None:
         text = f"{words(candidate['task'])} " + " and ".join(f"the {{{k}}}" for k in
                                                               range(1, len(objects) + 1))
     said = PLACEHOLDER.sub(lambda m: words(objects[int(m.group(1)) - 1]), text).strip()
-    return said[:1].upper() + said[1:] + "?"
+    how = way(candidate, others)
+    return said[:1].upper() + said[1:] + (f" ({how})" if how else "") + "?"
+
+
+def way(candidate: Mapping, others: Sequence[Mapping]) -> str | None:
+    """The step that tells ``candidate`` from the other ways of its task on its objects
+    among ``others``, in words ("grasp the knife's cutting part"); None if it has none."""
+    def key(c):
+        return c["task"], tuple(c["objects"])
+
+    def acts(c):
+        return [(s["action"], s["object"], s["part"]) for s in c["steps"]]
+
+    rivals = [acts(c) for c in others
+              if key(c) == key(candidate) and c.get("rule") != candidate.get("rule")]
+    if not rivals:
+        return None
+    mine = acts(candidate)
+    for k, (action, obj, part) in enumerate(mine):
+        if any(k >= len(r) or r[k] != mine[k] for r in rivals):
+            return f"{words(action)} the {words(obj)}" + (f"'s {words(part)}" if part else "")
+    return None
 
 
 def _atom(term) -> str | None:
@@ -90,4 +118,4 @@ def _count(term) -> int | None:
     return None
 
 
-__all__ = ["words", "read_phrases", "sentence"]
+__all__ = ["words", "read_phrases", "sentence", "way"]

@@ -474,7 +474,9 @@ class Controller:
                "task": cand["task"], "rule": cand["rule"], "objects": list(cand["objects"]),
                "steps": [dict(s) for s in cand["steps"]],
                "interval": [cand["bel"], cand["pl"]], "mu": cand["mu"],
-               "sentence": sentence(cand, self.phrases), "parts": _parts(cand["steps"])}
+               "sentence": sentence(cand, self.phrases,
+                                    proposals.candidates if proposals is not None else ()),
+               "parts": _parts(cand["steps"])}
         return out
 
     def _tell(self, kind: str, payload: dict) -> None:
