@@ -218,3 +218,22 @@ def test_why_names_every_way_of_the_task_in_rank_order(two_ways_to_pass):
     # the stock rule base: one way, as before
     stock = Reasoner(seed=0).why(KNIFE_SCENE, "pass")
     assert [w["rule"] for w in stock["ways"]] == ["r7"] and "other ways" not in stock["message"]
+
+
+@pytest.mark.parametrize("cuts_per_pass", [1, 2])
+def test_the_users_way_of_passing_is_learned_between_cuts(two_ways_to_pass, cuts_per_pass):
+    """Preferences are counted per group: every cut is a yes to grasping the handle, which
+    argues for the handle way of passing. The blade way still leads the passes after a few
+    more refused handle passes than with passes alone (5 answers, the test above)."""
+    from intent.reasoner import Reasoner
+    reasoner = Reasoner(two_ways_to_pass, seed=0)
+    pattern = ["r7"] + ["r2"] * cuts_per_pass
+    passes_at_lead = None
+    for k in range(12 * len(pattern)):
+        answer_with(reasoner, pattern[k % len(pattern)])
+        if passes_at_lead is None and passes(reasoner)[0] == "r7":
+            passes_at_lead = k // len(pattern) + 1
+    assert passes_at_lead is not None and 5 < passes_at_lead <= 8, passes_at_lead
+    assert passes(reasoner)[0] == "r7"                    # and keeps leading
+    accepted_handle, refused_handle = reasoner.preferences.counts("knife")[HOLD]
+    assert accepted_handle == 12 * cuts_per_pass and refused_handle == passes_at_lead
