@@ -307,6 +307,18 @@ def test_a_second_way_of_the_task_is_said_by_its_differing_step(tmp_path, logic_
     stock = Reasoner(seed=0).rank(KNIFE_SCENE)
     assert [sentence(c, phrases, stock) for c in stock if c["task"] == "pass"] == \
         ["Hand you the knife?"]
+    # two ways that differ in a step's target only say the target
+    grasp = {"action": "grasp", "object": "mug", "part": "holdingPart", "target": None}
+
+    def place(rule, target):
+        return {"rule": rule, "task": "place", "objects": ["mug"],
+                "steps": [grasp, {"action": "placeOn", "object": "mug", "part": None,
+                                  "target": target}]}
+    shelf = place("r1", {"object": "shelf", "part": "topPart"})
+    free = place("r2", {"object": "default", "part": None})
+    assert sentence(shelf, phrases, [shelf, free]) == "Put the mug down (to the shelf's top part)?"
+    assert sentence(free, phrases, [shelf, free]) == "Put the mug down (to a free place)?"
+    assert sentence(free, phrases, [free]) == "Put the mug down?"
 
 
 def test_speech_is_a_wav_where_espeak_is_installed_and_a_404_where_not(tmp_path):

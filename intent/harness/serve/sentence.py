@@ -78,22 +78,38 @@ def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str],
 
 def way(candidate: Mapping, others: Sequence[Mapping]) -> str | None:
     """The step that tells ``candidate`` from the other ways of its task on its objects
-    among ``others``, in words ("grasp the knife's cutting part"); None if it has none."""
+    among ``others``, in words: its action and part ("grasp the knife's cutting part"),
+    or, when only the step's target differs, the target ("to the table's top"); None if
+    no other way is among ``others`` or nothing said tells them apart."""
     def key(c):
         return c["task"], tuple(c["objects"])
 
-    def acts(c):
-        return [(s["action"], s["object"], s["part"]) for s in c["steps"]]
-
-    rivals = [acts(c) for c in others
+    rivals = [c["steps"] for c in others
               if key(c) == key(candidate) and c.get("rule") != candidate.get("rule")]
     if not rivals:
         return None
-    mine = acts(candidate)
-    for k, (action, obj, part) in enumerate(mine):
-        if any(k >= len(r) or r[k] != mine[k] for r in rivals):
-            return f"{words(action)} the {words(obj)}" + (f"'s {words(part)}" if part else "")
+    for k, step in enumerate(candidate["steps"]):
+        theirs = [r[k] if k < len(r) else None for r in rivals]
+        if any(t is None or _act(t) != _act(step) for t in theirs):
+            return f"{words(step['action'])} {_thing(step['object'], step.get('part'))}"
+        obj, part = _target(step)
+        if obj is not None and any(_target(t) != (obj, part) for t in theirs):
+            # "default": the robot's own free place on its table (logic/fusion.pl)
+            return "to a free place" if obj == "default" else f"to {_thing(obj, part)}"
     return None
+
+
+def _act(step: Mapping) -> tuple:
+    return step["action"], step["object"], step.get("part")
+
+
+def _target(step: Mapping) -> tuple:
+    target = step.get("target") or {}
+    return target.get("object"), target.get("part")
+
+
+def _thing(obj: str, part: str | None) -> str:
+    return f"the {words(obj)}" + (f"'s {words(part)}" if part else "")
 
 
 def _atom(term) -> str | None:
