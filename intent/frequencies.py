@@ -46,7 +46,7 @@ from typing import Iterable, Mapping
 
 from intent.errors import IntentError
 from intent.habits import (Group, _check_priors, _prior_mean, _strength, _unit, as_group,
-                           group_key, run_lengths)
+                           dirichlet_predictive, group_key, predictive_mixture, run_lengths)
 
 #: The settings, chosen on the experiments' development seeds 100–119 (docs/experiments.md).
 HAZARD = 0.001
@@ -78,11 +78,6 @@ class UserFrequencies:
             model.update(r["group"], r["priors"], r["task"])
         return model
 
-    def _predictive(self, counts: Mapping, group: Group, task: str, mean) -> float:
-        c = counts.get(group, {})
-        s = self.prior_strength
-        return (c.get(task, 0.0) + s * mean.get(task, 0.0)) / (math.fsum(c.values()) + s)
-
     def update(self, group, priors: Mapping[str, float], accepted: str) -> None:
         """The user accepted task ``accepted`` of ``group`` (``priors``: the group's class
         priors {task: p}, which name its tasks)."""
@@ -96,7 +91,8 @@ class UserFrequencies:
         total = math.fsum(w for w, _ in self._runs)
         grown = []
         for w, counts in self._runs:
-            joint = w * self._predictive(counts, group, accepted, mean)
+            joint = w * dirichlet_predictive(counts.get(group, {}), accepted, mean,
+                                             self.prior_strength)
             c = dict(counts)
             g = dict(c.get(group, {}))
             g[accepted] = g.get(accepted, 0.0) + 1.0
@@ -115,14 +111,8 @@ class UserFrequencies:
             else self._mean.get(group)
         if mean is None:
             return {}
-        out = dict.fromkeys(mean, 0.0)
-        s = self.prior_strength
-        for w, counts in self._runs:
-            c = counts.get(group, {})
-            scale = w / (math.fsum(c.values()) + s)
-            for t in out:
-                out[t] += scale * (c.get(t, 0.0) + s * mean[t])
-        return out
+        return predictive_mixture(((w, c.get(group, {})) for w, c in self._runs), mean,
+                                  self.prior_strength)
 
     def current(self, group) -> float:
         """n̄_g: the expected number of the group's answers since the user last changed."""

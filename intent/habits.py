@@ -278,6 +278,27 @@ def run_lengths(hypotheses: list, afresh, max_runs: int) -> list:
     return [[w / z, c] for w, c in kept]
 
 
+def dirichlet_predictive(counts: Mapping[str, float], task: str, mean: Mapping[str, float],
+                         strength: float, n: float | None = None) -> float:
+    """P(task | counts) under the Dirichlet(s·π) prior: (c_t + s·π_t) / (n + s), with
+    π ``mean``, s ``strength`` and n the counts' total (given when already known)."""
+    if n is None:
+        n = math.fsum(counts.values())
+    return (counts.get(task, 0.0) + strength * mean.get(task, 0.0)) / (n + strength)
+
+
+def predictive_mixture(hypotheses, mean: Mapping[str, float], strength: float
+                       ) -> dict[str, float]:
+    """Σ_r w_r · P(t | c_r) for every task t of ``mean``: the changepoint hypotheses'
+    ``[[w_r, c_r], ...]`` Dirichlet predictives (:func:`dirichlet_predictive`) mixed."""
+    out = dict.fromkeys(mean, 0.0)
+    for w, counts in hypotheses:
+        n = math.fsum(counts.values())
+        for t in out:
+            out[t] += w * dirichlet_predictive(counts, t, mean, strength, n)
+    return out
+
+
 def _prior_mean(priors: Mapping[str, float]) -> dict[str, float]:
     """π: the priors normalised to a distribution (uniform when they are all zero)."""
     total = math.fsum(priors.values())
@@ -512,11 +533,6 @@ class ChangepointLearner(Learner):
         return {"hazard": self.hazard, "prior_strength": self.prior_strength,
                 "max_runs": self.max_runs}
 
-    def _predictive(self, counts: Mapping[str, float], n: float, task: str, mean) -> float:
-        """P(task | the segment's counts, n of them) under the Dirichlet(s·π) prior."""
-        s = self.prior_strength
-        return (counts.get(task, 0.0) + s * mean.get(task, 0.0)) / (n + s)
-
     def _learn(self, group, priors, accepted):
         mean = _prior_mean(priors)
         runs = self._runs.get(group)
@@ -528,7 +544,7 @@ class ChangepointLearner(Learner):
         h = self.hazard
         grown = []
         for w, counts in runs:
-            joint = w * self._predictive(counts, math.fsum(counts.values()), accepted, old)
+            joint = w * dirichlet_predictive(counts, accepted, old, self.prior_strength)
             c = dict(counts)
             c[accepted] = c.get(accepted, 0.0) + 1.0
             grown.append([joint * (1.0 - h), c])
@@ -541,11 +557,7 @@ class ChangepointLearner(Learner):
         mean = self._mean.get(group)
         if mean is None:
             return {}
-        out = dict.fromkeys(mean, 0.0)
-        for w, counts in self._runs[group]:
-            n = math.fsum(counts.values())
-            for t in out:
-                out[t] += w * self._predictive(counts, n, t, mean)
+        out = predictive_mixture(self._runs[group], mean, self.prior_strength)
         return {t: min(1.0, p) for t, p in out.items()}
 
     def segment_weights(self, group) -> tuple[tuple[int, float], ...]:
