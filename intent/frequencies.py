@@ -68,6 +68,9 @@ class UserFrequencies:
         self._runs: list[list] = [[1.0, {}]]
         self._mean: dict[Group, dict[str, float]] = {}   # π_g of each group answered
         self.answers = 0
+        # u_g and n̄_g as read since the last answer: a ranking reads them every time,
+        # an answer changes them
+        self._read: dict[tuple, object] = {}
 
     @classmethod
     def from_history(cls, records: Iterable[Mapping], **options) -> "UserFrequencies":
@@ -102,6 +105,7 @@ class UserFrequencies:
         self._runs = run_lengths([fresh, *grown], {group: {accepted: 1.0}}, self.max_runs)
         self._mean[group] = mean
         self.answers += 1
+        self._read.clear()
 
     def frequencies(self, group, priors: Mapping[str, float] | None = None) -> dict[str, float]:
         """u_g {task: probability}; the tasks are ``priors``' (default: those of the group's
@@ -111,13 +115,20 @@ class UserFrequencies:
             else self._mean.get(group)
         if mean is None:
             return {}
-        return predictive_mixture(((w, c.get(group, {})) for w, c in self._runs), mean,
-                                  self.prior_strength)
+        key = ("u", group, tuple(mean.items()))
+        if key not in self._read:
+            self._read[key] = predictive_mixture(
+                ((w, c.get(group, {})) for w, c in self._runs), mean, self.prior_strength)
+        return dict(self._read[key])
 
     def current(self, group) -> float:
         """n̄_g: the expected number of the group's answers since the user last changed."""
         group = as_group(group)
-        return math.fsum(w * math.fsum(c.get(group, {}).values()) for w, c in self._runs)
+        key = ("n", group)
+        if key not in self._read:
+            self._read[key] = math.fsum(w * math.fsum(c.get(group, {}).values())
+                                        for w, c in self._runs)
+        return self._read[key]
 
     def change_weights(self) -> tuple[tuple[int, float], ...]:
         """``((answers since the change, weight), ...)`` of the hypotheses, shortest first."""
