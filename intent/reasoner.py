@@ -51,6 +51,7 @@ class _Prepared:
     compiled: object          # the engine's compiled scene
     instances: list           # fusion-rule instances of the focus group
     priors: object            # marginals without habits (the class priors), for feedback
+    group_priors: dict        # {task: p} of the focus group's tasks in ``priors``
 
 
 class Reasoner:
@@ -163,8 +164,9 @@ class Reasoner:
         prepared = self._prepared.get(key)
         if prepared is None:
             compiled = self.engine.compile(scene)
-            prepared = _Prepared(compiled, list(self.engine.fusion_instances(scene)),
-                                 compiled.evaluate(None))
+            priors = compiled.evaluate(None)
+            prepared = _Prepared(compiled, list(self.engine.fusion_instances(scene)), priors,
+                                 _group_priors(priors, tuple(scene.group)))
             self._prepared[key] = prepared
             while len(self._prepared) > max(1, self.engine.max_cached):
                 self._prepared.popitem(last=False)
@@ -233,12 +235,11 @@ class Reasoner:
         habits = self.habits(scene)
         marginals = prepared.compiled.evaluate(habits)
         group = tuple(scene.group)
-        priors = _group_priors(prepared.priors, group)
         return fused_reasoning.rank_fused(
             prepared.instances, scene, marginals, rng=self.rng, policy=self.policy,
             feedback_counts={group: self.feedback_count(group)}, learned=habits.keys(),
             mp_form=self.mp_form, priors=prepared.priors,
-            user=self.user_evidence(group, priors))
+            user=self.user_evidence(group, prepared.group_priors))
 
     def unsure(self, candidates) -> bool:
         """True when the best candidate's (signed) μ is below the threshold."""
@@ -250,9 +251,7 @@ class Reasoner:
     def priors(self, scene) -> dict[str, float]:
         """The class priors ``{task: p}`` of the focus group (no habits): the learner's
         starting point when it starts from the prior, and the set of the group's tasks."""
-        scene = self.scene(scene)
-        group = tuple(scene.group)
-        return _group_priors(self._prepare(scene).priors, group)
+        return dict(self._prepare(self.scene(scene)).group_priors)
 
     @_serialised
     def feedback(self, scene, accepted, refused=()) -> dict:
