@@ -1,22 +1,30 @@
-"""A user's learned action preferences: which part–actions they accept, per object group.
+"""A user's learned action preferences: which part–actions they accept, per object group,
+and which way they want each task done.
 
 A fusion-rule candidate acts through part–actions ``(object, part, action)`` — "grasp the
-knife's cutting part", "push the mug's containing part". Whether *this* user accepts a
-part–action on *this* group is a proposition of its own, apart from which task they intend:
-the rule base's OA marginal is its prior (``docs/ds.md``, the yielding evidence policy), and
-the user's yes/no answers are the evidence this module keeps:
+knife's cutting part", "push the mug's containing part". Two propositions about a
+part–action are kept apart, each with the user's yes/no answers as its evidence:
 
-* a **yes** to a candidate counts one acceptance for every part–action of its sequence;
-* a **no** counts one refusal for the part–actions of a refused candidate that are not in the
-  accepted sequence — but only when the refused candidate is of the *same task* as the
-  accepted one: then the user refused how it was to be done, not what. A refusal of another
-  task says nothing about its part–actions (the user wanted something else).
+* **the user accepts it on the group** — a yes to any candidate counts one acceptance for
+  every part–action of its sequence (whichever task it served). The rule base's OA marginal
+  is this proposition's prior (``docs/ds.md``, the yielding evidence policy);
+* **it is how the user wants task T done** (a *way* of T) — a yes to a candidate of T
+  counts one acceptance of T's way for each of its part–actions; a no counts one refusal of
+  T's way for the part–actions of a refused candidate that are not in the accepted sequence,
+  but only when the refused candidate is of the *same task* as the accepted one: then the
+  user refused how it was to be done, not what. A refusal of another task says nothing
+  about its part–actions (the user wanted something else).
 
-With one sequence per (group, task), as in the stock rule base, there are no refusals of that
-kind, and the acceptances say which part–actions the user has confirmed. Only counts are kept
-(JSON-ready, :meth:`to_dict`); what they mean for the ranking is the evidence policy's job
-(:mod:`intent.reasoning.policy`). Like the habit learners, this module knows no object, part
-or action name: it counts whatever the accepted candidates name.
+So a user who cuts with the knife held by its handle and hands it over by its blade
+confirms the handle grasp on the knife, while the refusals of passing it by the handle
+stay with passing. With one sequence per (group, task), as in the stock rule base, there
+are no refusals, and every way has only acceptances. Only counts are kept (JSON-ready,
+:meth:`to_dict`); what they mean for the ranking is the evidence policy's job
+(:mod:`intent.reasoning.policy`). Like the habit learners, this module knows no object,
+part or action name: it counts whatever the accepted candidates name.
+
+A group's refusals in a file of profile version 2 (which kept them per group, not per
+task) stay the group's: :meth:`from_dict` with ``version=2`` reads them so.
 """
 from __future__ import annotations
 
@@ -40,26 +48,37 @@ def as_atom(atom) -> Atom:
 
 
 class ActionPreferences:
-    """Per group and part–action: how often the user accepted it and refused it.
+    """Per group and part–action: how often the user accepted it; per group, task and
+    part–action: how often it was accepted and refused as the way of that task.
 
     ::
 
         prefs = ActionPreferences()
-        prefs.update("knife", accepted=[("knife", "holdingPart", "grasp")])
-        prefs.counts("knife")   # {("knife", "holdingPart", "grasp"): (1, 0)}
+        prefs.update("knife", "pass", accepted=[("knife", "cuttingPart", "grasp")],
+                     refused=[[("knife", "holdingPart", "grasp")]])
+        prefs.counts("knife")        # {("knife", "cuttingPart", "grasp"): (1, 0)}
+        prefs.ways("knife")["pass"]  # {(... "cuttingPart", "grasp"): (1, 0),
+                                     #  (... "holdingPart", "grasp"): (0, 1)}
     """
 
     def __init__(self):
-        # group -> atom -> [accepted, refused], atoms in the order first seen
+        # group -> atom -> [accepted, refused], atoms in the order first seen; refused is
+        # non-zero only in counts read from a version-2 file (module docstring)
         self._counts: dict[Group, dict[Atom, list[int]]] = {}
+        # group -> task -> atom -> [accepted, refused]: the ways of each task
+        self._ways: dict[Group, dict[str, dict[Atom, list[int]]]] = {}
 
-    def update(self, group, accepted: Iterable, refused: Iterable[Iterable] = ()) -> None:
-        """One yes: ``accepted`` are the part–actions of the accepted sequence; ``refused``
-        the part–action lists of candidates of the same task refused before it.
+    def update(self, group, task: str, accepted: Iterable,
+               refused: Iterable[Iterable] = ()) -> None:
+        """One yes to a candidate of ``task``: ``accepted`` are the part–actions of the
+        accepted sequence; ``refused`` the part–action lists of candidates of the same task
+        refused before it.
 
         Everything is checked before anything is counted (a bad atom changes nothing).
         """
         group = as_group(group)
+        if not isinstance(task, str) or not task:
+            raise IntentError(f"task must be a name, got {task!r}")
         yes = list(dict.fromkeys(as_atom(a) for a in accepted))
         no: list[Atom] = []
         for sequence in refused:
@@ -67,18 +86,38 @@ class ActionPreferences:
                 if atom not in yes and atom not in no:
                     no.append(atom)
         counts = self._counts.setdefault(group, {})
+        way = self._ways.setdefault(group, {}).setdefault(task, {})
         for atom in yes:
             counts.setdefault(atom, [0, 0])[0] += 1
+            way.setdefault(atom, [0, 0])[0] += 1
         for atom in no:
-            counts.setdefault(atom, [0, 0])[1] += 1
+            way.setdefault(atom, [0, 0])[1] += 1
 
     def counts(self, group) -> dict[Atom, tuple[int, int]]:
         """``{(object, part, action): (accepted, refused)}`` of ``group`` ({} if none)."""
         return {a: (c[0], c[1]) for a, c in self._counts.get(as_group(group), {}).items()}
 
+    def ways(self, group) -> dict[str, dict[Atom, tuple[int, int]]]:
+        """``{task: {(object, part, action): (accepted, refused)}}`` of ``group``: the answers
+        about each part–action as the way of each task ({} if none)."""
+        return {task: {a: (c[0], c[1]) for a, c in atoms.items()}
+                for task, atoms in self._ways.get(as_group(group), {}).items()}
+
     def groups(self) -> tuple[Group, ...]:
         """The groups with counts, in the order first seen."""
-        return tuple(self._counts)
+        return tuple(dict.fromkeys((*self._counts, *self._ways)))
+
+    def count_ways(self, history: Iterable[Mapping]) -> "ActionPreferences":
+        """Add the ways' acceptances of ``history``'s records (``group``, ``task`` and the
+        accepted sequence's ``actions``; records without them count nothing): how a
+        version-2 profile, which kept no ways, gets them. Returns ``self``."""
+        for record in history:
+            if record.get("actions"):
+                way = self._ways.setdefault(as_group(record["group"]), {}).setdefault(
+                    record["task"], {})
+                for atom in dict.fromkeys(map(as_atom, record["actions"])):
+                    way.setdefault(atom, [0, 0])[0] += 1
+        return self
 
     def copy(self) -> "ActionPreferences":
         return ActionPreferences.from_dict(self.to_dict())
@@ -88,15 +127,22 @@ class ActionPreferences:
 
     # --- serialisation ------------------------------------------------------------------
     def to_dict(self) -> dict:
-        """``{group key: [{"object", "part", "action", "accepted", "refused"}, ...]}``."""
-        return {group_key(g): [{"object": o, "part": p, "action": a,
-                                "accepted": c[0], "refused": c[1]}
-                               for (o, p, a), c in atoms.items()]
-                for g, atoms in self._counts.items()}
+        """``{group key: [{"object", "part", "action", "accepted", "refused"}, ...]}``: the
+        group's entries, then its ways' with a ``"task"`` first."""
+        out = {}
+        for g in self.groups():
+            entries = [_entry(atom, c) for atom, c in self._counts.get(g, {}).items()]
+            for task, atoms in self._ways.get(g, {}).items():
+                entries += [{"task": task, **_entry(atom, c)} for atom, c in atoms.items()]
+            out[group_key(g)] = entries
+        return out
 
     @classmethod
-    def from_dict(cls, d, where: str = "preferences") -> "ActionPreferences":
-        """The inverse of :meth:`to_dict`; IntentError naming the bad field (``where``...)."""
+    def from_dict(cls, d, where: str = "preferences", version: int = 3) -> "ActionPreferences":
+        """The inverse of :meth:`to_dict`; IntentError naming the bad field (``where``...).
+
+        ``version=2``: a version-2 profile's preferences, whose entries have no ``task``.
+        """
         if not isinstance(d, Mapping):
             raise IntentError(f"{where}: expected an object {{group: [part-actions]}}")
         prefs = cls()
@@ -108,12 +154,16 @@ class ActionPreferences:
             if not isinstance(entries, list):
                 raise IntentError(f"{where}.{key}: expected a list of part-actions")
             counts: dict[Atom, list[int]] = {}
+            ways: dict[str, dict[Atom, list[int]]] = {}
             for i, e in enumerate(entries):
                 at = f"{where}.{key}[{i}]"
                 if not isinstance(e, Mapping):
                     raise IntentError(f"{at}: expected an object with object, part, action, "
                                       "accepted, refused")
-                for name in ("object", "part", "action"):
+                names = ("object", "part", "action") + (("task",) if "task" in e else ())
+                if "task" in e and version < 3:
+                    raise IntentError(f"{at}.task: not a field of a version-{version} profile")
+                for name in names:
                     if not isinstance(e.get(name), str) or not e[name]:
                         raise IntentError(f"{at}.{name}: expected a name, got {e.get(name)!r}")
                 for name in ("accepted", "refused"):
@@ -123,12 +173,21 @@ class ActionPreferences:
                 atom = (e["object"], e["part"], e["action"])
                 if atom[0] not in group:
                     raise IntentError(f"{at}.object: {atom[0]!r} is not in group {key}")
-                if atom in counts:
-                    raise IntentError(f"{at}: {atom[2]}({atom[0]}, {atom[1]}) listed twice")
-                counts[atom] = [e["accepted"], e["refused"]]
+                into = ways.setdefault(e["task"], {}) if "task" in e else counts
+                if atom in into:
+                    of = f" for {e['task']}" if "task" in e else ""
+                    raise IntentError(f"{at}: {atom[2]}({atom[0]}, {atom[1]}){of} listed twice")
+                into[atom] = [e["accepted"], e["refused"]]
             if counts:
                 prefs._counts[group] = counts
+            if ways:
+                prefs._ways[group] = ways
         return prefs
+
+
+def _entry(atom: Atom, count: list[int]) -> dict:
+    o, p, a = atom
+    return {"object": o, "part": p, "action": a, "accepted": count[0], "refused": count[1]}
 
 
 __all__ = ["ActionPreferences", "as_atom"]

@@ -1,20 +1,29 @@
 """One user's learned habits on disk: a versioned JSON file, written atomically, locked.
 
 The file holds the habit learner (its name, options and state, :mod:`intent.habits`), the
-learned action preferences (which part–actions the user accepted, per group:
-:mod:`intent.preferences`) and the feedback history, one record per time-step::
+learned action preferences (which part–actions the user accepted, per group, and which
+way they want each task done: :mod:`intent.preferences`) and the feedback history, one
+record per time-step::
 
-    {"format": "affordance-intent-profile", "version": 2, "revision": 7,
+    {"format": "affordance-intent-profile", "version": 3, "revision": 7,
      "learner": {"name": "eq2", "options": {...}, "groups": {...}},
      "preferences": {"knife": [{"object": "knife", "part": "holdingPart",
-                                "action": "grasp", "accepted": 3, "refused": 0}, ...]},
+                                "action": "grasp", "accepted": 3, "refused": 0}, ...,
+                               {"task": "use", "object": "knife", "part": "holdingPart",
+                                "action": "grasp", "accepted": 2, "refused": 0}, ...]},
      "history": [{"step": 1, "group": "knife", "task": "use", "priors": {"use": 0.9, ...},
                   "actions": [["knife", "holdingPart", "grasp"], ...]}]}
 
 A record's ``actions`` are the part–actions of the accepted sequence (absent when the yes
-named a task only). **Version 1** (no ``preferences``, no ``actions``) is read and migrated
-(:func:`migrate`): its learner and history are kept as they are and its preferences start
-empty, so it ranks exactly as it did; the next save writes version 2.
+named a task only); a preference entry with a ``task`` counts a way of that task. Older
+files are read and migrated (:func:`migrate`) so that they rank exactly as they did, and
+the next save writes version 3:
+
+* **version 1** (no ``preferences``, no ``actions``): learner and history as they are,
+  preferences empty;
+* **version 2** (preferences per group only): learner, history and the group's counts as
+  they are (their refusals stay the group's), each task's ways counted from the history's
+  accepted sequences, with no refusals.
 
 Guarantees:
 
@@ -54,10 +63,10 @@ from intent.messages import short_text, shorten
 from intent.preferences import ActionPreferences, as_atom
 
 FORMAT = "affordance-intent-profile"
-VERSION = 2
+VERSION = 3
 #: The top-level fields a save writes; a file with any other is refused (see _parse).
 FIELDS = ("format", "version", "revision", "learner", "preferences", "history")
-#: The fields of a version-1 file (read and migrated, :func:`migrate`).
+#: The fields of a version-1 file (read and migrated, :func:`migrate`); version 2 has FIELDS.
 FIELDS_V1 = ("format", "version", "revision", "learner", "history")
 #: A profile grows by about 200 bytes a time-step: 64 MiB is some 300,000 steps.
 MAX_PROFILE_BYTES = 64 * 1024 * 1024
@@ -161,7 +170,7 @@ class Profile:
                           "task": accepted,
                           "priors": {t: float(p) for t, p in priors.items()}}
                 if actions:
-                    self._preferences.update(group, actions, refused)
+                    self._preferences.update(group, accepted, actions, refused)
                     record["actions"] = actions
                 self._history.append(record)
                 self._write()
@@ -292,11 +301,18 @@ def _read(path: Path) -> bytes:
 
 
 def migrate(data: dict) -> dict:
-    """A version-1 profile's content as version 2: the same learner, history and revision,
-    no action preferences yet (version 1 did not learn them). Other versions unchanged."""
-    if data.get("version") != 1:
-        return data
-    return {**data, "version": 2, "preferences": {}}
+    """An older profile's content as version 3, ranking exactly as it did (module docstring):
+    version 1 gets empty preferences; version 2 keeps its per-group entries and gets its
+    ways' acceptances from its history. Expects the fields :func:`_parse` checks; a
+    version-3 content is returned unchanged."""
+    version = data.get("version")
+    if version == 1:
+        return {**data, "version": VERSION, "preferences": {}}
+    if version == 2:
+        preferences = ActionPreferences.from_dict(data["preferences"], version=2)
+        return {**data, "version": VERSION,
+                "preferences": preferences.count_ways(data["history"]).to_dict()}
+    return data
 
 
 def _parse(path: Path, raw: bytes) -> tuple[Learner, list[dict], int, ActionPreferences]:
@@ -330,7 +346,6 @@ def _parse(path: Path, raw: bytes) -> tuple[Learner, list[dict], int, ActionPref
     if unknown:
         raise ProfileError(f"{name}: unknown field {shorten(unknown[0])} (a version {version} "
                            f"profile has {', '.join(fields)}); {untouched}")
-    data = migrate(data)
     revision = data.get("revision")
     if not isinstance(revision, int) or isinstance(revision, bool) or revision < 0:
         raise ProfileError(f"{name}: corrupt profile (field revision: {shorten(revision)}); "
@@ -348,13 +363,6 @@ def _parse(path: Path, raw: bytes) -> tuple[Learner, list[dict], int, ActionPref
         # trips there is still the file's fault, and is reported as such
         raise ProfileError(f"{name}: corrupt profile (field learner: unreadable state, "
                            f"{type(exc).__name__}); {untouched}") from None
-    if "preferences" not in data:
-        raise ProfileError(f"{name}: corrupt profile (field preferences: missing); {untouched}")
-    try:
-        preferences = ActionPreferences.from_dict(data["preferences"])
-    except IntentError as exc:
-        raise ProfileError(f"{name}: corrupt profile (field {short_text(str(exc), 200)}); "
-                           f"{untouched}") from None
     history = data.get("history")
     if not isinstance(history, list):
         raise ProfileError(f"{name}: corrupt profile (field history: expected a list); "
@@ -364,6 +372,13 @@ def _parse(path: Path, raw: bytes) -> tuple[Learner, list[dict], int, ActionPref
         if problem:
             raise ProfileError(f"{name}: corrupt profile (field history[{i}]{problem}); "
                                f"{untouched}")
+    if version > 1 and "preferences" not in data:
+        raise ProfileError(f"{name}: corrupt profile (field preferences: missing); {untouched}")
+    try:
+        preferences = ActionPreferences.from_dict(migrate(data)["preferences"])
+    except IntentError as exc:
+        raise ProfileError(f"{name}: corrupt profile (field {short_text(str(exc), 200)}); "
+                           f"{untouched}") from None
     return learner, history, revision, preferences
 
 

@@ -199,15 +199,17 @@ class Reasoner:
     @_serialised
     def user_evidence(self, group: tuple, priors: Mapping[str, float] | None = None
                       ) -> fused_reasoning.UserEvidence:
-        """What the user said about ``group``: feedbacks, accepted tasks, action preferences,
-        and the user's frequencies over the group's tasks (``priors``: its class priors
-        {task: p}; None: the tasks of the group's last answer) with the current evidence."""
+        """What the user said about ``group``: feedbacks, accepted tasks, action preferences
+        (the group's and its tasks' ways), and the user's frequencies over the group's tasks
+        (``priors``: its class priors {task: p}; None: the tasks of the group's last answer)
+        with the current evidence."""
         model = self.frequencies
         frequencies = model.frequencies(group, priors or None) or None
         return fused_reasoning.UserEvidence(self.feedback_count(group),
                                             self.learner.acceptances(group),
                                             self.preferences.counts(group),
-                                            frequencies, model.current(group))
+                                            frequencies, model.current(group),
+                                            ways=self.preferences.ways(group))
 
     # -- ranking --------------------------------------------------------------------------
 
@@ -290,7 +292,7 @@ class Reasoner:
         else:
             after = dict(self.learner.update(group, priors, task))
             if actions:
-                self._preferences.update(group, actions, no)
+                self._preferences.update(group, task, actions, no)
             self._frequencies.update(group, priors, task)
             saved = None
         return {"group": list(group), "task": task, "priors": priors, "before": before,

@@ -215,6 +215,47 @@ def test_refusals_of_a_part_action_lower_its_sequence():
     assert all(after[t] > before[t] for t in ("use", "grasp", "push"))
 
 
+# A second way to pass the hand-made knife: by its handle.
+PASS_BY_HANDLE = Instance("r90", "pass", G, (("knife", "holdingPart"),),
+                          (("knife", "holdingPart", "grasp"),),
+                          (Step("grasp", "knife", "holdingPart"), Step("handOver", "knife", None)))
+
+
+@pytest.mark.parametrize("mode", ["yielding", "shared", "frequencies"])
+def test_a_ways_refusals_lower_that_way_of_that_task_alone(mode):
+    """Contours by hand: a way's IDM Pl 1 − j/(k + j + s) multiplies the contour of the
+    candidates of that task that use the part-action, and nothing else; the group's answers
+    about the part-action (here the handle grasp accepted 4 times, for grasp) are apart."""
+    policy = EvidencePolicy(mode=mode)
+    s = policy.acceptance_strength
+    instances = ALL + [PASS_BY_HANDLE]
+    hold = ("knife", "holdingPart", "grasp")
+    group = {hold: (4, 0)}
+    plain = UserEvidence(6, {"grasp": 4, "pass": 2}, group)
+    ways = UserEvidence(6, {"grasp": 4, "pass": 2}, group,
+                        ways={"pass": {hold: (1, 3)}, "grasp": {hold: (4, 0)}})
+    before = {c.instance.rule: c.share for c in fuse_all(instances, KNIFE, PRIORS,
+                                                         policy=policy, priors=PRIORS,
+                                                         user=plain)}
+    after = {c.instance.rule: c.share for c in fuse_all(instances, KNIFE, PRIORS,
+                                                        policy=policy, priors=PRIORS,
+                                                        user=ways)}
+    contour = dict(before)
+    contour["r90"] *= 1 - 3 / (1 + 3 + s)
+    assert after == pytest.approx(normalised(contour))
+    # without refusals a way changes nothing, and lists no evidence
+    unrefused = UserEvidence(6, {"grasp": 4, "pass": 2}, group, ways={"grasp": {hold: (4, 0)}})
+    fused = fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS, user=unrefused)
+    assert {c.instance.rule: c.share for c in fused} == before
+    assert not any(e.kind == "way" for c in fused for e in c.evidence)
+    handle = [c for c in fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS,
+                                  user=ways) if c.instance.rule == "r90"][0]
+    way = [e for e in handle.evidence if e.kind == "way"][0]
+    assert (way.label, way.interval.bel, way.interval.pl) == \
+        ("pass by grasp(knife, holdingPart)", 1 / (4 + s), pytest.approx(1 - 3 / (4 + s)))
+    assert "the user's answers for pass: 1 yes, 3 no" in "\n".join(handle.explain())
+
+
 def test_no_plausible_candidate_gives_zero_shares_not_nan():
     nothing = Marginals(tasks={(G, t): 0.0 for t in ("use", "grasp", "pass", "push")},
                         actions={a: 0.0 for a in PRIORS.actions})

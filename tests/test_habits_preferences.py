@@ -1,8 +1,9 @@
 """Learned action preferences (intent.preferences) and how the Reasoner feeds them.
 
-A yes to a sequence counts one acceptance for each of its part-actions; a refused
-candidate of the same task counts a refusal for the part-actions the accepted one does not
-use; a refused candidate of another task counts nothing. Counted by hand below.
+A yes to a sequence counts one acceptance for each of its part-actions, on the group and as
+the way of its task; a refused candidate of the same task counts a refusal of that task's
+way for the part-actions the accepted one does not use; a refused candidate of another task
+counts nothing. Counted by hand below.
 """
 import json
 
@@ -20,33 +21,58 @@ PUSH = ("knife", "holdingPart", "push")
 
 def test_acceptances_and_same_task_refusals_are_counted():
     prefs = ActionPreferences()
-    prefs.update("knife", [HOLD, CUT])                       # use
-    prefs.update("knife", [HOLD], refused=[[BLADE], [HOLD]])  # handle pass after blade pass
-    prefs.update(("knife",), [BLADE, BLADE])                 # a repeated atom counts once
-    assert prefs.counts("knife") == {HOLD: (2, 0), CUT: (1, 0), BLADE: (1, 1)}
-    assert prefs.counts("mug") == {}
+    prefs.update("knife", "use", [HOLD, CUT])
+    prefs.update("knife", "pass", [HOLD], refused=[[BLADE], [HOLD]])  # handle after blade
+    prefs.update(("knife",), "pass", [BLADE, BLADE])          # a repeated atom counts once
+    assert prefs.counts("knife") == {HOLD: (2, 0), CUT: (1, 0), BLADE: (1, 0)}
+    assert prefs.ways("knife") == {"use": {HOLD: (1, 0), CUT: (1, 0)},
+                                   "pass": {HOLD: (1, 0), BLADE: (1, 1)}}
+    assert prefs.counts("mug") == {} and prefs.ways("mug") == {}
     assert prefs.groups() == (("knife",),)
 
 
-def test_a_bad_part_action_changes_nothing():
+def test_a_bad_part_action_or_task_changes_nothing():
     prefs = ActionPreferences()
-    prefs.update("knife", [HOLD])
+    prefs.update("knife", "grasp", [HOLD])
     with pytest.raises(IntentError, match="part-action must be"):
-        prefs.update("knife", [CUT, ("knife", "cuttingPart")])
+        prefs.update("knife", "use", [CUT, ("knife", "cuttingPart")])
     with pytest.raises(IntentError, match="part-action must be"):
-        prefs.update("knife", [CUT], refused=[[("knife", "", "grasp")]])
+        prefs.update("knife", "use", [CUT], refused=[[("knife", "", "grasp")]])
+    with pytest.raises(IntentError, match="task must be a name"):
+        prefs.update("knife", "", [CUT])
     assert prefs.counts("knife") == {HOLD: (1, 0)}
+    assert prefs.ways("knife") == {"grasp": {HOLD: (1, 0)}}
 
 
 def test_round_trip_through_json():
     prefs = ActionPreferences()
-    prefs.update("knife", [HOLD, CUT])
-    prefs.update(("bottle", "mug"), [("bottle", "holdingPart", "grasp")],
+    prefs.update("knife", "use", [HOLD, CUT])
+    prefs.update(("bottle", "mug"), "pourOut", [("bottle", "holdingPart", "grasp")],
                  refused=[[("bottle", "containingPart", "grasp")]])
     text = json.dumps(prefs.to_dict())
     again = ActionPreferences.from_dict(json.loads(text))
     assert again == prefs and again.counts("bottle+mug") == prefs.counts(("bottle", "mug"))
+    assert again.ways("bottle+mug") == prefs.ways(("bottle", "mug"))
     assert again.copy() == prefs and again.copy() is not again
+    # a way's entry names its task; the group's entries come first
+    assert json.loads(text)["bottle+mug"][-1] == {
+        "task": "pourOut", "object": "bottle", "part": "containingPart", "action": "grasp",
+        "accepted": 0, "refused": 1}
+
+
+def test_a_version_2_entry_list_is_the_groups_counts_and_has_no_ways():
+    entries = {"knife": [{"object": "knife", "part": "holdingPart", "action": "grasp",
+                          "accepted": 3, "refused": 2}]}
+    old = ActionPreferences.from_dict(entries, version=2)
+    assert old.counts("knife") == {HOLD: (3, 2)} and old.ways("knife") == {}
+    history = [{"group": "knife", "task": "use", "actions": [list(HOLD), list(CUT)]},
+               {"group": "knife", "task": "pass"},                    # a task name only
+               {"group": "knife", "task": "use", "actions": [list(HOLD), list(CUT)]}]
+    assert old.count_ways(history).ways("knife") == {"use": {HOLD: (2, 0), CUT: (2, 0)}}
+    assert old.counts("knife") == {HOLD: (3, 2)}                 # the group's as they were
+    with pytest.raises(IntentError, match=r"knife\[0\]\.task: not a field of a version-2"):
+        ActionPreferences.from_dict({"knife": [{"task": "use", **entries["knife"][0]}]},
+                                    version=2)
 
 
 @pytest.mark.parametrize("data, message", [
@@ -58,6 +84,12 @@ def test_round_trip_through_json():
                  "refused": 0}]}, r"preferences\.knife\[0\]\.action: expected a name"),
     ({"knife": [{"object": "knife", "part": "holdingPart", "action": "grasp",
                  "accepted": 1.5, "refused": 0}]}, r"\[0\]\.accepted: expected a count"),
+    ({"knife": [{"task": 3, "object": "knife", "part": "holdingPart", "action": "grasp",
+                 "accepted": 1, "refused": 0}]},
+     r"preferences\.knife\[0\]\.task: expected a name"),
+    ({"knife": [{"task": "use", "object": "knife", "part": "holdingPart", "action": "grasp",
+                 "accepted": 1, "refused": 0}] * 2},
+     r"preferences\.knife\[1\]: grasp\(knife, holdingPart\) for use listed twice"),
 ])
 def test_bad_fields_are_named(data, message):
     with pytest.raises(IntentError, match=message):
@@ -152,6 +184,23 @@ def answer_with(reasoner, rule):
     reasoner.feedback(KNIFE_SCENE, ranked[at], refused=ranked[:at])
 
 
+def handle_over_blade(reasoner, passes_so_far):
+    """Whether the handle way of passing should still come first, re-derived from the
+    formula of docs/ds.md: the two ways share the task's frequency and habit, so they differ
+    in their grasp alone — the OA marginal at reliability ρ_c ⊕ the user's answers about it
+    on the knife, and, for the refused handle, the way's IDM Pl s/(j + s) after j refusals."""
+    from intent.reasoning.policy import EvidencePolicy, yielded
+    policy = EvidencePolicy()
+    s = policy.acceptance_strength
+    user = reasoner.user_evidence(("knife",), reasoner.priors(KNIFE_SCENE))
+    rho = policy.current_reliability(user.current)
+    oa = reasoner.engine.compile(reasoner.scene(KNIFE_SCENE)).evaluate({}).actions
+    handle = yielded(oa[HOLD], rho, *user.actions.get(HOLD, (0, 0)), s)[1] \
+        * s / (passes_so_far + s)
+    blade = yielded(oa[BLADE], rho, *user.actions.get(BLADE, (0, 0)), s)[1]
+    return handle > blade
+
+
 def test_the_users_way_of_passing_is_learned_from_same_task_refusals(two_ways_to_pass,
                                                                        tmp_path):
     from intent.reasoner import Reasoner
@@ -162,12 +211,16 @@ def test_the_users_way_of_passing_is_learned_from_same_task_refusals(two_ways_to
     lead = None
     for k in range(1, 16):
         answer_with(reasoner, "r7")
-        if lead is None and passes(reasoner)[0] == "r7":
-            lead = k
-    assert lead is not None and lead <= 6, lead
+        if lead is None:
+            assert (passes(reasoner)[0] == "r90") == handle_over_blade(reasoner, k), k
+            if passes(reasoner)[0] == "r7":
+                lead = k
+    # one refusal leaves the handle 0.95 · 2/3 against the blade's 0.42; two, 0.48 against 0.51
+    assert lead == 2, lead
     counts = reasoner.preferences.counts("knife")
-    assert counts[BLADE] == (15, 0)
-    assert counts[HOLD] == (0, lead)          # refused only while it was proposed first
+    assert counts[BLADE] == (15, 0) and HOLD not in counts     # never accepted on the knife
+    # refused as the way of passing, only while it was proposed first
+    assert reasoner.preferences.ways("knife")["pass"] == {BLADE: (15, 0), HOLD: (0, lead)}
     # the profile keeps it: a reopened one scores as the Reasoner that learned it (ties,
     # here place and grasp, are broken at random)
     again = Reasoner(two_ways_to_pass, profile=tmp_path / "u.json", seed=0)
@@ -222,9 +275,10 @@ def test_why_names_every_way_of_the_task_in_rank_order(two_ways_to_pass):
 
 @pytest.mark.parametrize("cuts_per_pass", [1, 2])
 def test_the_users_way_of_passing_is_learned_between_cuts(two_ways_to_pass, cuts_per_pass):
-    """Preferences are counted per group: every cut is a yes to grasping the handle, which
-    argues for the handle way of passing. The blade way still leads the passes after a few
-    more refused handle passes than with passes alone (5 answers, the test above)."""
+    """Every cut is a yes to grasping the knife by its handle, on the knife and as the way
+    of cutting; the refusals of the handle way of passing stay with passing. So the blade way
+    leads the passes after as many passes as without the cuts (the test above), and the
+    cut, done by the handle, stays first among the uses."""
     from intent.reasoner import Reasoner
     reasoner = Reasoner(two_ways_to_pass, seed=0)
     pattern = ["r7"] + ["r2"] * cuts_per_pass
@@ -233,7 +287,10 @@ def test_the_users_way_of_passing_is_learned_between_cuts(two_ways_to_pass, cuts
         answer_with(reasoner, pattern[k % len(pattern)])
         if passes_at_lead is None and passes(reasoner)[0] == "r7":
             passes_at_lead = k // len(pattern) + 1
-    assert passes_at_lead is not None and 5 < passes_at_lead <= 8, passes_at_lead
+    assert passes_at_lead == 2, passes_at_lead
     assert passes(reasoner)[0] == "r7"                    # and keeps leading
-    accepted_handle, refused_handle = reasoner.preferences.counts("knife")[HOLD]
-    assert accepted_handle == 12 * cuts_per_pass and refused_handle == passes_at_lead
+    assert reasoner.preferences.counts("knife")[HOLD] == (12 * cuts_per_pass, 0)
+    ways = reasoner.preferences.ways("knife")
+    assert ways["pass"][HOLD] == (0, passes_at_lead)
+    assert ways["use"][HOLD] == (12 * cuts_per_pass, 0)
+    assert reasoner.rank(KNIFE_SCENE)[0]["rule"] == "r2"   # the user's most frequent task

@@ -308,7 +308,7 @@ def test_memory_follows_the_disk_when_a_write_fails_before_or_after_the_rename(t
     assert [r["task"] for r in Profile.open(path).history] == ["use", "grasp", "use"]
 
 
-# --- the schema: version 2, action preferences, migration of version 1 -----------------------
+# --- the schema: version 3, action preferences and ways, migration of versions 1 and 2 ------
 
 DATA = os.path.join(os.path.dirname(__file__), "data")
 V1 = os.path.join(DATA, "profile_v1.json")
@@ -322,12 +322,18 @@ def test_a_record_with_its_sequence_learns_the_action_preferences(tmp_path):
     profile.record("knife", PRIORS, "grasp", actions=use[:1])
     profile.record("knife", PRIORS, "pass")                     # a yes naming a task only
     data = json.loads(path.read_text())
-    assert data["version"] == 2
+    assert data["version"] == 3
     assert data["preferences"] == {"knife": [
         {"object": "knife", "part": "holdingPart", "action": "grasp", "accepted": 2,
          "refused": 0},
         {"object": "knife", "part": "cuttingPart", "action": "cutWith", "accepted": 1,
-         "refused": 0}]}
+         "refused": 0},
+        {"task": "use", "object": "knife", "part": "holdingPart", "action": "grasp",
+         "accepted": 1, "refused": 0},
+        {"task": "use", "object": "knife", "part": "cuttingPart", "action": "cutWith",
+         "accepted": 1, "refused": 0},
+        {"task": "grasp", "object": "knife", "part": "holdingPart", "action": "grasp",
+         "accepted": 1, "refused": 0}]}
     assert data["history"][0]["actions"] == [list(a) for a in use]
     assert "actions" not in data["history"][2]
     again = Profile.open(path)
@@ -414,7 +420,65 @@ def test_a_version_2_profile_of_the_code_before_gets_the_default_policys_frequen
     assert path.read_bytes() == raw
 
 
-def test_a_version_1_profile_is_saved_as_version_2_keeping_its_history(tmp_path):
+def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_before(tmp_path,
+                                                                                  logic_dir):
+    """tests/data/profile_v2_ways.json was written by the last version-2 code (main c8129c6)
+    on the rule base with a second way to pass a knife (r90, tests/test_habits_preferences.py):
+    13 answers — the knife passed by the blade, the handle way refused while it came first,
+    and cuts between the passes; the mug; the remote. profile_v2_ways_ranks.json holds what
+    that code ranked with it (one Reasoner(rule base, profile, seed=0) per scene, the
+    default policy). Migrated to version 3 it keeps the group's counts, refusals included,
+    gets its ways' acceptances from its history, and ranks exactly as it did."""
+    import shutil
+    from intent.reasoner import Reasoner
+    from test_habits_preferences import PASS_BY_HANDLE
+    logic = tmp_path / "logic"
+    shutil.copytree(logic_dir, logic)
+    with open(logic / "fusion.pl", "a", encoding="utf-8") as f:
+        f.write(PASS_BY_HANDLE)
+    path = tmp_path / "old.json"
+    raw = open(os.path.join(DATA, "profile_v2_ways.json"), "rb").read()
+    path.write_bytes(raw)
+    stored = json.loads(raw)
+    assert stored["version"] == 2
+    assert {"object": "knife", "part": "holdingPart", "action": "grasp", "accepted": 4,
+            "refused": 4} in stored["preferences"]["knife"]           # per group, in v2
+    profile = Profile.load(path)
+    assert profile.learner.to_dict() == stored["learner"]
+    assert list(profile.history) == stored["history"]
+    for group, entries in stored["preferences"].items():     # the group's, as they were
+        assert profile.preferences.counts(group) == {
+            (e["object"], e["part"], e["action"]): (e["accepted"], e["refused"])
+            for e in entries}
+    # each way's acceptances are its task's accepted sequences in the history
+    for group in stored["preferences"]:
+        expected = {}
+        for r in stored["history"]:
+            if r["group"] == group and "actions" in r:
+                for atom in map(tuple, r["actions"]):
+                    yes = expected.setdefault(r["task"], {}).get(atom, (0, 0))[0]
+                    expected[r["task"]][atom] = (yes + 1, 0)
+        assert profile.preferences.ways(group) == expected, group
+    ranks = json.load(open(os.path.join(DATA, "profile_v2_ways_ranks.json")))
+    for name, scene in ranks["scenes"].items():
+        reasoner = Reasoner(logic, profile=path, seed=0)
+        assert reasoner.rank(scene) == ranks["ranks"][name], name
+    assert path.read_bytes() == raw                               # loading writes nothing
+    # the next answer writes version 3, with the new refusal kept as the way of passing
+    reasoner = Reasoner(logic, profile=path, seed=0)
+    knife = ranks["scenes"]["knife"]
+    ranked = reasoner.rank(knife)
+    blade = [c["rule"] for c in ranked].index("r7")
+    assert "r90" in [c["rule"] for c in ranked[:blade]]      # the handle way still first
+    reasoner.feedback(knife, ranked[blade], refused=ranked[:blade])
+    data = json.loads(path.read_text())
+    assert data["version"] == 3 and data["history"][:-1] == stored["history"]
+    handle = ("knife", "holdingPart", "grasp")
+    assert Profile.load(path).preferences.counts("knife")[handle] == (4, 4)
+    assert Profile.load(path).preferences.ways("knife")["pass"][handle] == (0, 1)
+
+
+def test_a_version_1_profile_is_saved_as_version_3_keeping_its_history(tmp_path):
     from intent.reasoner import Reasoner
     path = tmp_path / "old.json"
     path.write_bytes(open(V1, "rb").read())
@@ -426,7 +490,7 @@ def test_a_version_1_profile_is_saved_as_version_2_keeping_its_history(tmp_path)
     assert report["actions"] == [["knife", "holdingPart", "grasp"],
                                  ["knife", "cuttingPart", "cutWith"]]
     data = json.loads(path.read_text())
-    assert data["version"] == 2 and data["revision"] == stored["revision"] + 1
+    assert data["version"] == 3 and data["revision"] == stored["revision"] + 1
     assert data["history"][:-1] == stored["history"]
     assert data["history"][-1]["actions"] == report["actions"]
     assert data["preferences"]["knife"][0] == {"object": "knife", "part": "holdingPart",

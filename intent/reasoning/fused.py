@@ -64,9 +64,11 @@ class Evidence(NamedTuple):
     makes one per antecedent of every candidate (SPEC §11) and ``--explain`` is rare.
     """
 
-    kind: str           # "object", "part", "task", "afford" (OT), "action" (OA) or
+    kind: str           # "object", "part", "task", "afford" (OT), "action" (OA),
     #                     "chosen" (the user's frequency of the task, a point on the frame)
-    about: tuple        # (obj,), (obj, part), (group, task) or (obj, part, action)
+    #                     or "way" (a part-action as the way of a task: answers only)
+    about: tuple        # (obj,), (obj, part), (group, task), (obj, part, action) or
+    #                     (obj, part, action, task)
     value: float        # the confidence or marginal it was made from
     reliability: float  # 1.0: the point interval [p, p]; 0.0: vacuous
     feedbacks: int = -1  # for a task: -1 a class prior, n >= 0 a habit learned from n
@@ -76,7 +78,8 @@ class Evidence(NamedTuple):
 
     @property
     def label(self) -> str:
-        """``knife``, ``cuttingPart(knife)``, ``task(use, knife)``, ``cutWith(knife, cuttingPart)``."""
+        """``knife``, ``cuttingPart(knife)``, ``task(use, knife)``, ``cutWith(knife,
+        cuttingPart)``, ``pass by grasp(knife, holdingPart)``."""
         a = self.about
         if self.kind == "object":
             return a[0]
@@ -88,6 +91,8 @@ class Evidence(NamedTuple):
             return f"affords({a[1]}, {'+'.join(a[0])})"
         if self.kind == "chosen":
             return f"chosen({a[1]}, {'+'.join(a[0])})"
+        if self.kind == "way":
+            return f"{a[3]} by {a[2]}({a[0]}, {a[1]})"
         return f"{a[2]}({a[0]}, {a[1]})"
 
     @property
@@ -96,6 +101,9 @@ class Evidence(NamedTuple):
             return "detector"
         if self.kind == "chosen":
             return "the user's frequencies since the user last changed"
+        if self.kind == "way":
+            return f"the user's answers for {self.about[3]}: {self.accepted} yes, " \
+                   f"{self.refused} no"
         if self.strength > 0:
             what = "OT" if self.kind == "afford" else "OA"
             answers = f"{self.accepted} yes" + (f", {self.refused} no" if self.refused else "")
@@ -158,7 +166,8 @@ class FusedCandidate:
         for ev in self.evidence:
             iv = ev.interval
             src = f"  {ev.source}" if ev.source else ""
-            lines.append(f"    {ev.kind:<6} {ev.label:<34} p={_f(ev.value)} -> "
+            value = f"p={_f(ev.value)}" if ev.kind != "way" else " " * 8   # answers only
+            lines.append(f"    {ev.kind:<6} {ev.label:<34} {value} -> "
                          f"[{_f(iv.bel)}, {_f(iv.pl)}]{src}")
         if self.share is None:
             lines.append(f"    ⊗ evidence = [{_f(self.antecedent.bel)}, "
@@ -301,13 +310,22 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
 def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
                   evidence: list, choice: float) -> float:
     """The candidate's OA marginals at reliability ``rho``, each ⊕ the user's answers about
-    it: appended to ``evidence``; returns ``choice`` times their Pl, multiplied in turn."""
+    it on the group, and each part–action as the way of the candidate's task (the user's
+    answers in that task alone, an IDM interval; its Pl is 1 without refusals, and it is
+    listed only then): appended to ``evidence``; returns ``choice`` times their Pl,
+    multiplied in turn."""
     actions, answers = marginals.actions, user.actions
+    way = user.ways.get(instance.task, {})
     for about in instance.actions:
         yes, no = answers.get(about, (0, 0))
         p = actions.get(about, 0.0)
         evidence.append(Evidence("action", about, p, rho, -1, int(yes), int(no), s))
         choice *= yielded(p, rho, yes, no, s)[1]
+        yes, no = way.get(about, (0, 0))
+        if no:
+            evidence.append(Evidence("way", (*about, instance.task), 0.0, 0.0, -1,
+                                     int(yes), int(no), s))
+            choice *= 1.0 - no / (yes + no + s)       # Pl of [k/(N+s), 1 − j/(N+s)]
     return choice
 
 

@@ -20,10 +20,13 @@ focus group g with n feedbacks the rule base is a source of reliability
 and its OT class prior p of the task and OA marginal p of each part–action are discounted by
 ρ, then combined (Dempster's rule on {x, ¬x}) with what the user said about that
 proposition: k acceptances and j refusals as the imprecise Dirichlet model's interval
-[k/(N+s), 1 − j/(N+s)] (s = ``acceptance_strength``). The learned habit of the task is a
-point [p, p] (vacuous [0, 1] while nothing is learned for the group). The candidates of
-the group are then one frame Θ_g: by Dempster's rule the combination's contour is the
-product of the sources' contours, so candidate c gets the plausibility transform
+[k/(N+s), 1 − j/(N+s)] (s = ``acceptance_strength``). Each part–action is also, as the way
+of the candidate's task, a proposition whose only evidence is the user's answers in that
+task, the same interval of its k_T and j_T (its Pl 1 without refusals). The learned habit
+of the task is a point [p, p] (vacuous [0, 1] while nothing is learned for the group). The
+candidates of the group are then one frame Θ_g: by Dempster's rule the combination's
+contour is the product of the sources' contours, so candidate c gets the plausibility
+transform
 
 .. math::  P(c) = \mathrm{Pl}_E(c) \,/\, \sum_{c'} \mathrm{Pl}_E(c'),
            \qquad \mathrm{Pl}_E(c) = \prod_i \mathrm{Pl}_i(c)
@@ -49,8 +52,9 @@ reliability the user's current evidence n̄_g leaves them,
 .. math::  \rho_c(\bar n_g) = \kappa_c / (\kappa_c + \bar n_g)
            \qquad (\kappa_c = \text{current\_half\_count})
 
-each ⊕ the user's answers about it as under ``yielding``; the learned habit of the task is a
-source of reliability ``habit_share`` r, [r·p, 1 − r(1 − p)]. The candidate's share is the
+each ⊕ the user's answers about it, and with its way of the task, as under ``yielding``;
+the learned habit of the task is a source of reliability ``habit_share`` r,
+[r·p, 1 − r(1 − p)]. The candidate's share is the
 plausibility transform of the product of these contours. At the cold start u_g is the
 normalised OT prior and ρ_c = 1 (the paper's fusion with the class priors); with a stable
 user n̄_g grows, ρ_c → 0 and the user's frequencies rule; after a change found in the other
@@ -81,6 +85,8 @@ class UserEvidence:
     action): (accepted, refused)} (:class:`intent.preferences.ActionPreferences`).
     For the frequencies policy: ``frequencies`` u_g {task: p} and ``current`` n̄_g
     (:class:`intent.frequencies.UserFrequencies`); None: the normalised class priors, n̄ = 0.
+    ``ways``: the answers about each part–action as the way of each task, {task: {(object,
+    part, action): (accepted, refused)}} (:meth:`intent.preferences.ActionPreferences.ways`).
     """
 
     feedbacks: int = 0
@@ -88,6 +94,7 @@ class UserEvidence:
     actions: Mapping[tuple, tuple] = field(default_factory=dict)
     frequencies: Mapping[str, float] | None = None
     current: float = 0.0
+    ways: Mapping[str, Mapping[tuple, tuple]] = field(default_factory=dict)
 
 
 NO_USER = UserEvidence()

@@ -190,7 +190,7 @@ def learn(kb: KnowledgeBase, stream: Sequence[SubjectData], learner, *,
             learner.update(record.group, dict(know.priors), record.task)
             # the yes to the record's sequence: its part-actions accepted (one sequence per
             # task, so no same-task refusals)
-            preferences.update(record.group, know.instance_of[record.task].actions)
+            preferences.update(record.group, record.task, know.instance_of[record.task].actions)
             if frequencies is not None:
                 frequencies.update(record.group, know.priors, record.task)
             counts.setdefault(record.group, Counter())[record.task] += 1
