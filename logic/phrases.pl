@@ -29,3 +29,21 @@ phrase(press, 1, 'press the {1}').
 phrase(insertIn, 1, 'insert the {1}').
 % insertIn(O1, O2): the first into the second's opening.
 phrase(insertIn, 2, 'put the {1} into the {2}').
+
+% part_phrase(Part, Text) and part_phrase(Object, Part, Text): the words for a functional
+% part (parts.pl) when a question names one — to tell two ways of a task apart ("Hand you
+% the knife (grasp the knife's blade)?") — the object's own fact first. A part with no
+% phrase is said from its name ("the knife's cutting part"). Ours: the everyday names of
+% the parts of the objects of ontology.pl, for a listener who hears them read out.
+part_phrase(holdingPart, handle).
+part_phrase(poundingPart, head).
+part_phrase(cuttingPart, blade).
+part_phrase(scoopingPart, bowl).
+part_phrase(containingPart, body).
+part_phrase(buttonPart, buttons).
+part_phrase(brushingPart, bristles).
+part_phrase(supportingPart, top).
+% objects held by what is not called a handle
+part_phrase(remote, holdingPart, grip).
+part_phrase(bottle, holdingPart, neck).
+part_phrase(chair, supportingPart, seat).

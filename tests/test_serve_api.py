@@ -12,7 +12,7 @@ from starlette.testclient import TestClient
 
 from intent.errors import RuleBaseError
 from intent.harness.serve.app import build_app
-from intent.harness.serve.sentence import read_phrases, sentence, words
+from intent.harness.serve.sentence import read_part_phrases, read_phrases, sentence, words
 from intent.harness.serve.server import Options, Served, build_controller
 from intent.harness.serve.speech import Speech
 from intent.rulebase import RuleBase
@@ -285,6 +285,38 @@ def test_sentences_come_from_the_rule_base(tmp_path):
     (logic / "phrases.pl").write_text("% x\nphrase(fly, 1, 'fly the {1}').\n")
     with pytest.raises(RuleBaseError, match=r"phrases.pl:2: .*unknown task 'fly'"):
         read_phrases(RuleBase.load(logic))
+    for fact, message in [("part_phrase(wingPart, wing).", r"phrases.pl:1: part_phrase/2: "
+                                                           r"unknown part wingPart"),
+                          ("part_phrase(kite, holdingPart, string).",
+                           r"phrases.pl:1: part_phrase/3: unknown object kite"),
+                          ("part_phrase(holdingPart, 3).",
+                           r"phrases.pl:1: part_phrase/2: the text must be an atom, got 3")]:
+        (logic / "phrases.pl").write_text(fact + "\n")
+        with pytest.raises(RuleBaseError, match=message):
+            read_part_phrases(RuleBase.load(logic))
+
+
+def test_a_parts_words_are_the_objects_own_else_the_parts_else_its_name(tmp_path):
+    rb = RuleBase.load()
+    parts = read_part_phrases(rb)
+    assert parts[(None, "cuttingPart")] == "blade" and parts[("bottle", "holdingPart")] == "neck"
+    step = {"action": "grasp", "part": "holdingPart", "target": None}
+
+    def ways(obj):
+        one = {"rule": "a", "task": "pass", "objects": [obj], "steps": [{**step, "object": obj}]}
+        other = {**one, "rule": "b", "steps": [{**step, "object": obj, "part": "containingPart"}]}
+        return one, other
+    knife, knife_body = ways("knife")
+    assert sentence(knife, read_phrases(rb), [knife, knife_body], parts) == \
+        "Hand you the knife (grasp the knife's handle)?"
+    bottle, bottle_body = ways("bottle")
+    assert sentence(bottle, read_phrases(rb), [bottle, bottle_body], parts) == \
+        "Hand you the bottle (grasp the bottle's neck)?"
+    assert sentence(bottle_body, read_phrases(rb), [bottle, bottle_body], parts) == \
+        "Hand you the bottle (grasp the bottle's body)?"
+    # without part phrases: the part's name in words
+    assert sentence(bottle, read_phrases(rb), [bottle, bottle_body]) == \
+        "Hand you the bottle (grasp the bottle's holding part)?"
 
 
 def test_a_second_way_of_the_task_is_said_by_its_differing_step(tmp_path, logic_dir):
@@ -300,9 +332,10 @@ def test_a_second_way_of_the_task_is_said_by_its_differing_step(tmp_path, logic_
         f.write(PASS_BY_HANDLE)
     ranked = Reasoner(logic, seed=0).rank(KNIFE_SCENE)
     phrases = read_phrases(RuleBase.load(logic))
-    said = {c["rule"]: sentence(c, phrases, ranked) for c in ranked}
-    assert said["r90"] == "Hand you the knife (grasp the knife's holding part)?"
-    assert said["r7"] == "Hand you the knife (grasp the knife's cutting part)?"
+    parts = read_part_phrases(RuleBase.load(logic))
+    said = {c["rule"]: sentence(c, phrases, ranked, parts) for c in ranked}
+    assert said["r90"] == "Hand you the knife (grasp the knife's handle)?"
+    assert said["r7"] == "Hand you the knife (grasp the knife's blade)?"
     assert said["r2"] == "Use the knife?"
     stock = Reasoner(seed=0).rank(KNIFE_SCENE)
     assert [sentence(c, phrases, stock) for c in stock if c["task"] == "pass"] == \
@@ -316,7 +349,10 @@ def test_a_second_way_of_the_task_is_said_by_its_differing_step(tmp_path, logic_
                                   "target": target}]}
     shelf = place("r1", {"object": "shelf", "part": "topPart"})
     free = place("r2", {"object": "default", "part": None})
-    assert sentence(shelf, phrases, [shelf, free]) == "Put the mug down (to the shelf's top part)?"
+    assert sentence(shelf, phrases, [shelf, free], parts) == \
+        "Put the mug down (to the shelf's top part)?"        # no such part: its name in words
+    table = place("r3", {"object": "table", "part": "supportingPart"})
+    assert sentence(table, phrases, [table, free], parts) == "Put the mug down (to the table's top)?"
     assert sentence(free, phrases, [shelf, free]) == "Put the mug down (to a free place)?"
     assert sentence(free, phrases, [free]) == "Put the mug down?"
 

@@ -4,10 +4,13 @@ The words are the rule base's: ``phrase(Task, N, Text)`` facts (``logic/phrases.
 the text for a task on N objects, ``{1}``, ``{2}`` standing for the proposal's objects in
 its order; names are the rule base's object names with their camelCase split into words.
 A task with no phrase for its number of objects is said from its own name (``insertIn`` →
-"Insert in the bottle and the mug?"), so a rule base without phrases still reads.
+"Insert in the bottle and the mug?"), so a rule base without phrases still reads. When a
+question names a part (the way of a task, below), ``part_phrase(Object, Part, Text)`` and,
+for any object, ``part_phrase(Part, Text)`` give its words ("the knife's blade"); without
+one, the part's name is split into words ("the knife's cutting part").
 
-The facts are checked when they are read: an unknown task, a count that is not a positive
-integer, a placeholder beyond the count or a text that is not an atom is a
+The facts are checked when they are read: an unknown task, object or part, a count that is
+not a positive integer, a placeholder beyond the count or a text that is not an atom is a
 :class:`~intent.errors.RuleBaseError` naming the file and line.
 """
 from __future__ import annotations
@@ -57,14 +60,41 @@ def read_phrases(rulebase) -> dict[tuple[str, int], str]:
     return out
 
 
+def read_part_phrases(rulebase) -> dict[tuple[str | None, str], str]:
+    """``{(object, part): text}`` from the rule base's ``part_phrase/3`` facts and
+    ``{(None, part): text}`` from its ``part_phrase/2`` facts (the first of each wins)."""
+    from intent.rulebase import head_and_body
+
+    out: dict[tuple[str | None, str], str] = {}
+    for rc in rulebase.clauses():
+        head, body = head_and_body(rc.term)
+        if isinstance(head, list) or getattr(head, "functor", None) != "part_phrase" \
+                or head.arity not in (2, 3) or body is not None:
+            continue
+        where = f"{rc.file}:{rc.line}: part_phrase/{head.arity}"
+        names = [_atom(a) for a in head.args]
+        obj, part, text = names if head.arity == 3 else [None, *names]
+        if head.arity == 3 and obj not in rulebase.objects:
+            raise RuleBaseError(f"{where}: unknown object {obj or head.args[0]}")
+        if part not in rulebase.parts:
+            raise RuleBaseError(f"{where}: unknown part {part or head.args[-2]} "
+                                f"(declared: {', '.join(rulebase.parts)})")
+        if not text:
+            raise RuleBaseError(f"{where}: the text must be an atom, got {head.args[-1]}")
+        out.setdefault((obj, part), text)
+    return out
+
+
 def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str],
-             others: Sequence[Mapping] = ()) -> str:
+             others: Sequence[Mapping] = (),
+             parts: Mapping[tuple[str | None, str], str] | None = None) -> str:
     """The question for ``candidate`` (a SPEC §8 candidate dict: ``task``, ``objects``).
 
     ``others`` are the other candidates of the round: when one of them is the same task on
     the same objects done another way (a rule base may give a task several fusion rules),
     the question says this one's way, the first step where they differ
-    ("Hand you the knife (grasp the knife's cutting part)?").
+    ("Hand you the knife (grasp the knife's blade)?"), its part in the words of ``parts``
+    (:func:`read_part_phrases`).
     """
     objects: Sequence[str] = candidate["objects"]
     text = phrases.get((candidate["task"], len(objects)))
@@ -72,11 +102,12 @@ def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str],
         text = f"{words(candidate['task'])} " + " and ".join(f"the {{{k}}}" for k in
                                                               range(1, len(objects) + 1))
     said = PLACEHOLDER.sub(lambda m: words(objects[int(m.group(1)) - 1]), text).strip()
-    how = way(candidate, others)
+    how = way(candidate, others, parts)
     return said[:1].upper() + said[1:] + (f" ({how})" if how else "") + "?"
 
 
-def way(candidate: Mapping, others: Sequence[Mapping]) -> str | None:
+def way(candidate: Mapping, others: Sequence[Mapping],
+        parts: Mapping[tuple[str | None, str], str] | None = None) -> str | None:
     """The step that tells ``candidate`` from the other ways of its task on its objects
     among ``others``, in words: its action and part ("grasp the knife's cutting part"),
     or, when only the step's target differs, the target ("to the table's top"); None if
@@ -91,11 +122,11 @@ def way(candidate: Mapping, others: Sequence[Mapping]) -> str | None:
     for k, step in enumerate(candidate["steps"]):
         theirs = [r[k] if k < len(r) else None for r in rivals]
         if any(t is None or _act(t) != _act(step) for t in theirs):
-            return f"{words(step['action'])} {_thing(step['object'], step.get('part'))}"
+            return f"{words(step['action'])} {_thing(step['object'], step.get('part'), parts)}"
         obj, part = _target(step)
         if obj is not None and any(_target(t) != (obj, part) for t in theirs):
             # "default": the robot's own free place on its table (logic/fusion.pl)
-            return "to a free place" if obj == "default" else f"to {_thing(obj, part)}"
+            return "to a free place" if obj == "default" else f"to {_thing(obj, part, parts)}"
     return None
 
 
@@ -108,8 +139,12 @@ def _target(step: Mapping) -> tuple:
     return target.get("object"), target.get("part")
 
 
-def _thing(obj: str, part: str | None) -> str:
-    return f"the {words(obj)}" + (f"'s {words(part)}" if part else "")
+def _thing(obj: str, part: str | None, parts=None) -> str:
+    if not part:
+        return f"the {words(obj)}"
+    parts = parts or {}
+    said = parts.get((obj, part)) or parts.get((None, part)) or words(part)
+    return f"the {words(obj)}'s {said}"
 
 
 def _atom(term) -> str | None:
@@ -134,4 +169,4 @@ def _count(term) -> int | None:
     return None
 
 
-__all__ = ["words", "read_phrases", "sentence", "way"]
+__all__ = ["words", "read_phrases", "read_part_phrases", "sentence", "way"]

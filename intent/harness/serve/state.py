@@ -29,7 +29,7 @@ from typing import Callable, Sequence
 
 from intent.errors import IntentError, SceneError
 from intent.harness import chain
-from intent.harness.serve.sentence import read_phrases, sentence
+from intent.harness.serve.sentence import read_part_phrases, read_phrases, sentence
 from intent.harness.serve.users import Users
 
 
@@ -101,6 +101,7 @@ class Controller:
         self.speech = speech
         self.log = log or (lambda line: print(line, file=sys.stderr, flush=True))
         self.phrases = read_phrases(rulebase)
+        self.part_phrases = read_part_phrases(rulebase)
         self.max_group = max(rulebase.group_sizes or (1,))
         self._lock = threading.RLock()
         self._listeners: list[Callable[[str, dict], None]] = []
@@ -475,7 +476,8 @@ class Controller:
                "steps": [dict(s) for s in cand["steps"]],
                "interval": [cand["bel"], cand["pl"]], "mu": cand["mu"],
                "sentence": sentence(cand, self.phrases,
-                                    proposals.candidates if proposals is not None else ()),
+                                    proposals.candidates if proposals is not None else (),
+                                    self.part_phrases),
                "parts": _parts(cand["steps"])}
         return out
 
