@@ -1,4 +1,6 @@
-"""``intent experiment {habits,timesteps,lr,ablation,all}``: the paper's experiments (SPEC §6)."""
+"""``intent experiment {habits,timesteps,lr,ablation,replications,all,ways}``: the paper's
+experiments (SPEC §6), their replications, and how fast a rule base's ways of a task are
+learned."""
 from __future__ import annotations
 
 import argparse
@@ -7,12 +9,13 @@ from intent.harness import json_stdout, out_dir
 
 HELP = "reproduce the paper's experiments on habit records (SPEC §6)"
 
-EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "replications", "all")
+EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "replications", "all", "ways")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("experiment", choices=EXPERIMENTS,
-                        help="which experiment (all: every one, plus report.md)")
+                        help="which experiment (all: every one of the paper's, plus "
+                             "report.md; ways: a rule base's tasks with several ways)")
     parser.add_argument("--records", metavar="CSV", action="append", default=[],
                         help="a subject's records (SPEC §6.1); several times = habit "
                              "switching in that order (default: the simulated subjects)")
@@ -47,6 +50,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--replication-seed", type=int, default=1000, metavar="S",
                         help="the first replication seed (default: %(default)s, declared "
                              "for the final figures; seeds S, S+1, ...)")
+    parser.add_argument("--answers", type=int, default=12,
+                        help="ways: answers for the task with ways, per run (default: "
+                             "%(default)s)")
+    parser.add_argument("--between", type=int, default=1,
+                        help="ways: answers for the group's other tasks after each "
+                             "(default: %(default)s)")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr")
 
@@ -59,6 +68,7 @@ def run(args) -> int:
 
     for name, value, low in (("--rounds", args.rounds, 1), ("--test-size", args.test_size, 1),
                              ("--replications", args.replications, 1),
+                             ("--answers", args.answers, 1), ("--between", args.between, 0),
                              ("--records-per-group", args.records_per_group, 2)):
         if value < low:
             raise IntentError(f"{name} {value}: must be at least {low}")
@@ -79,7 +89,8 @@ def run(args) -> int:
                     learners=tuple(args.learner) if args.learner else None,
                     policy=args.policy, replication_seed=args.replication_seed,
                     logic=args.logic, out=out_dir.prepare(args.out) if args.out else None,
-                    replications=args.replications, progress=not args.no_progress)
+                    replications=args.replications, progress=not args.no_progress,
+                    ways_answers=args.answers, ways_between=args.between)
     result = run_experiment(args.experiment, config)
     if args.json:
         json_stdout.emit(result, indent=1)
@@ -121,6 +132,9 @@ def summarise(name: str, result: dict, out) -> str:
             lines.append(f"[{mark}] {claim}: {numbers}")
     if name in ("habits", "lr"):
         lines.append(f"{name}: figures and JSON written")
+    if name == "ways":
+        from intent.harness.experiments.ways import table
+        lines.append(table(result).rstrip())
     if out is not None:
         lines.append(f"written to {out}/")
     return "\n".join(lines)

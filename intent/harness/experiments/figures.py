@@ -290,8 +290,30 @@ def fusion_figure(data: dict, out: Path) -> list[Path]:
     return [_save(fig, out / "fig16_fusion_paired.png")]
 
 
+def ways_figure(data: dict, out: Path) -> list[Path]:
+    """The interactions of each answer for a task with several ways, one panel per (group,
+    task, the user's way), a line per evidence policy; none for a rule base without ways."""
+    panels: dict[tuple, dict] = {}
+    for row in data["rows"]:
+        panels.setdefault((row["group"], row["task"], row["way"]), {})[row["policy"]] = row
+    if not panels:
+        return []
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6), squeeze=False)
+    for ax, ((group, task, way), rows) in zip(axes[0], panels.items()):
+        for policy, row in rows.items():
+            counts = row["interactions"]
+            ax.plot(range(1, len(counts) + 1), counts, marker="o", ms=3, label=policy)
+        ax.set_title(f"{task}({group}) the user's way: {way}", fontsize=9)
+        ax.set_xlabel(f"answer for {task} ({data['between']} other between)")
+        ax.set_ylabel("interactions")
+        ax.legend(fontsize=7)
+    return [_save(fig, out / "fig17_ways.png")]
+
+
 DRAWERS = {"habits": habits_figures, "timesteps": timesteps_figure, "lr": lr_figure,
-           "ablation": ablation_figures, "replications": replications_figure}
+           "ablation": ablation_figures, "replications": replications_figure,
+           "ways": ways_figure}
 
 
 def draw(name: str, data: dict, out) -> list[Path]:
@@ -302,4 +324,4 @@ def draw(name: str, data: dict, out) -> list[Path]:
 
 
 __all__ = ["draw", "habits_figures", "timesteps_figure", "lr_figure", "ablation_figures",
-           "replications_figure", "fusion_figure"]
+           "replications_figure", "fusion_figure", "ways_figure"]

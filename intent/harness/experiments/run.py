@@ -11,6 +11,8 @@ ablation   E1 / E2 / E3 / oracle / random / frequency after full training,    Fi
 replica-   the ablation, learners, policies and training lengths on 10 fresh    (ours)
 tions      seeds of the simulated subjects, paired per seed
 all        all of the above from shared training runs, plus report.md
+ways       for a rule base that gives a task several ways: how fast each policy  (ours)
+           learns the user's way (:mod:`.ways`; not in ``all``)
 =========  ==================================================================  ===========
 
 A *stream* is the list of subjects in the order their habits are lived (habit switching):
@@ -41,7 +43,7 @@ from intent.harness.experiments.progress import Progress
 from intent.harness.experiments.protocol import SubjectData, SubjectRun, evaluate, learn, summary
 from intent.harness.experiments.records import format_group, read_records, write_records
 
-EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "replications", "all")
+EXPERIMENTS = ("habits", "timesteps", "lr", "ablation", "replications", "all", "ways")
 #: The replications' seeds start here: declared for the final figures before they were run,
 #: and used to choose nothing (the policies' settings were chosen on seeds 100-119).
 REPLICATION_SEED = 1000
@@ -69,6 +71,8 @@ class Config:
     logic: str | None = None
     out: Path | None = None
     progress: bool = True
+    ways_answers: int = 12                # ways: answers for the task with ways, per run
+    ways_between: int = 1                 # ways: other tasks' answers after each of them
 
 
 @dataclass
@@ -331,6 +335,8 @@ RUNNERS: dict[str, Callable[[Context], dict]] = {
 
 def run_experiment(name: str, config: Config) -> dict:
     """Run one experiment (or ``all``); write its figures, JSON (and report) to ``out``."""
+    if name == "ways":
+        return _ways_experiment(config)
     if name not in RUNNERS:
         raise IntentError(f"experiment {name!r}: expected one of {', '.join(EXPERIMENTS)}")
     ctx = make_context(config)
@@ -341,6 +347,22 @@ def run_experiment(name: str, config: Config) -> dict:
         ctx.bar.close()
     if config.out is not None:
         write_outputs(name, result, config, ctx)
+    return result
+
+
+def _ways_experiment(config: Config) -> dict:
+    """The ways experiment reads a rule base the others refuse (several fusion rules for a
+    task), so it runs on Reasoners of its own, without the shared training runs."""
+    from intent.harness.experiments import figures, ways
+    result = ways.run_ways(config.logic, seed=config.seed, answers=config.ways_answers,
+                           between=config.ways_between,
+                           policies=(config.policy,) if config.policy else None)
+    if config.out is not None:
+        out = Path(config.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "ways.json").write_text(json.dumps(result, indent=1) + "\n")
+        (out / "ways.md").write_text(ways.table(result))
+        figures.draw("ways", result, out)
     return result
 
 

@@ -1,0 +1,162 @@
+"""How fast each evidence policy learns *which way* a user wants a task done.
+
+The stock rule base has one fusion rule per task of a group (SPEC §4), so its experiments
+never ask it. A rule base of one's own may give a task several ways (``intent lint
+--alternatives``; ``logic/README.md``): passing a knife by its blade or by its handle. This
+experiment takes every task of the simulated subjects' groups (:mod:`.subjects`) that has
+more than one way in the rule base, and for each of its ways, a simulated user who always
+wants the task done that way:
+
+* the user answers ``answers`` times for that task, each answer followed by ``between``
+  answers for the group's other tasks, drawn from the first subject's distribution over them
+  (so that, as in life, the other tasks' yes answers name the same parts: the cuts between
+  the passes grasp the knife's handle);
+* every answer is one round of the confirmation loop (SPEC §6.2): the user refuses each
+  proposal until the one they want, then accepts it; the refused candidates of the same task
+  teach the way (:mod:`intent.preferences`);
+* the same draws for every policy (``random.Random(seed)``), each on a fresh Reasoner with no
+  profile, seeded by ``seed`` for its tie-breaking.
+
+Reported per (group, task, way, policy): the interactions of each of the task's answers, their
+mean, and ``lead_after`` — the number of the task's answers after which the user's way is
+proposed before every other way of the task and stays so (0: it led from the start; None:
+not within the run).
+"""
+from __future__ import annotations
+
+import random
+from typing import Sequence
+
+from intent.errors import IntentError
+from intent.harness.experiments import subjects as simulated
+from intent.harness.experiments.records import format_group
+
+ANSWERS = 12          # answers for the task with ways, per run
+BETWEEN = 1           # answers for the group's other tasks after each of them
+
+
+def scene_of(group: Sequence[str]) -> dict:
+    """The group's objects, seen for certain, with their default parts (SPEC §8)."""
+    return {"objects": [{"name": name, "confidence": 1.0} for name in group]}
+
+
+def ways_of(reasoner, group: Sequence[str]) -> dict[str, list[str]]:
+    """``{task: [rule, ...]}`` of the group's tasks that have more than one way, each task's
+    rules in the order a new user is proposed them."""
+    by_task: dict[str, list[str]] = {}
+    for candidate in reasoner.rank(scene_of(group)):
+        by_task.setdefault(candidate["task"], []).append(candidate["rule"])
+    return {task: rules for task, rules in by_task.items() if len(rules) > 1}
+
+
+def answer(reasoner, scene: dict, wanted) -> tuple[int, list[dict]]:
+    """One round: the user refuses every proposal until ``wanted(candidate)`` and accepts it.
+    Returns its number of interactions and the ranking it was answered on."""
+    ranked = reasoner.rank(scene)
+    at = next((k for k, c in enumerate(ranked) if wanted(c)), None)
+    if at is None:
+        raise IntentError("ways: the wanted candidate is not among the proposals")
+    reasoner.feedback(scene, ranked[at], refused=ranked[:at])
+    return at + 1, ranked
+
+
+def run_way(logic, group: Sequence[str], task: str, way: str, policy: str, *, seed: int,
+            answers: int = ANSWERS, between: int = BETWEEN) -> dict:
+    """One simulated user who wants ``task`` done by rule ``way``, under ``policy``."""
+    from intent.reasoner import Reasoner
+
+    reasoner = Reasoner(logic, seed=seed, policy=policy)
+    scene = scene_of(group)
+    others = _other_tasks(reasoner, group, task)
+    draws = random.Random(seed)
+    leads = [_first_way(reasoner, scene, task) == way]      # before any answer
+    counts = []
+    for _ in range(answers):
+        n, _ = answer(reasoner, scene, lambda c: c["task"] == task and c["rule"] == way)
+        counts.append(n)
+        for _ in range(between if others else 0):
+            other = draws.choices(list(others), weights=list(others.values()))[0]
+            answer(reasoner, scene, lambda c, t=other: c["task"] == t)
+        leads.append(_first_way(reasoner, scene, task) == way)
+    return {"group": format_group(tuple(group)), "task": task, "way": way, "policy": policy,
+            "interactions": counts, "mean": sum(counts) / len(counts),
+            "lead_after": lead_after(leads)}
+
+
+def lead_after(leads: Sequence[bool]) -> int | None:
+    """``leads[j]``: whether the way led after j answers. The first j from which it leads to
+    the end (0: from the start), None if it does not lead at the end."""
+    if not leads or not leads[-1]:
+        return None
+    j = len(leads)
+    while j > 0 and leads[j - 1]:
+        j -= 1
+    return j
+
+
+def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int = BETWEEN,
+             policies: Sequence[str] | None = None, groups=None, progress=None) -> dict:
+    """Every way of every task with several ways, under every policy (module docstring)."""
+    from intent.reasoner import Reasoner
+    from intent.reasoning.policy import MODES
+
+    if answers < 1 or between < 0:
+        raise IntentError(f"ways: answers {answers} must be at least 1, between {between} "
+                          "at least 0")
+    policies = tuple(policies or MODES)
+    probe = Reasoner(logic, seed=seed)
+    known = set(probe.rulebase.objects)
+    runs: list[tuple] = []
+    for group in groups or simulated.GROUPS:
+        if not set(group) <= known:
+            continue
+        for task, rules in ways_of(probe, group).items():
+            runs += [(group, task, rule, policy) for rule in rules for policy in policies]
+    rows = []
+    for group, task, rule, policy in runs:
+        rows.append(run_way(logic, group, task, rule, policy, seed=seed, answers=answers,
+                            between=between))
+        if progress is not None:
+            progress(1)
+    return {"seed": seed, "answers": answers, "between": between, "policies": list(policies),
+            "rows": rows}
+
+
+def table(result: dict) -> str:
+    """The result as a Markdown table (``ways.md``)."""
+    lines = [f"# Learning the user's way of a task ({result['answers']} answers for the "
+             f"task, {result['between']} for the group's other tasks after each; seed "
+             f"{result['seed']})", ""]
+    if not result["rows"]:
+        return "\n".join(lines + [NO_WAYS, ""])
+    lines += ["| group | task | the user's way | policy | leads after | mean interactions |",
+              "|---|---|---|---|---|---|"]
+    for r in result["rows"]:
+        lead = "never" if r["lead_after"] is None else f"{r['lead_after']} answers"
+        lines.append(f"| {r['group']} | {r['task']} | {r['way']} | {r['policy']} | {lead} | "
+                     f"{r['mean']:.2f} |")
+    return "\n".join(lines + [""])
+
+
+NO_WAYS = ("No task of the simulated subjects' groups has more than one way in this rule "
+           "base (the stock rule base has one per task, SPEC §4).")
+
+
+def _other_tasks(reasoner, group, task) -> dict[str, float]:
+    """The group's other tasks with the first subject's probabilities, renormalised (equal
+    weights for a group the subjects do not define)."""
+    tasks = [t for t in dict.fromkeys(c["task"] for c in reasoner.rank(scene_of(group)))
+             if t != task]
+    defined = simulated.SUBJECTS[0].distributions.get(tuple(group), {})
+    weights = {t: defined.get(t, 0.0) for t in tasks}
+    if not any(weights.values()):
+        weights = {t: 1.0 for t in tasks}
+    return {t: w for t, w in weights.items() if w > 0}
+
+
+def _first_way(reasoner, scene, task) -> str:
+    return next(c["rule"] for c in reasoner.rank(scene) if c["task"] == task)
+
+
+__all__ = ["ANSWERS", "BETWEEN", "NO_WAYS", "scene_of", "ways_of", "answer", "run_way",
+           "lead_after", "run_ways", "table"]

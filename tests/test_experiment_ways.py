@@ -1,0 +1,74 @@
+"""``intent experiment ways``: how fast each evidence policy learns the way a user wants a
+task done, on a rule base that gives a task several ways (the copy with r90, passing the
+knife by its handle, of tests/test_habits_preferences.py)."""
+import json
+import shutil
+
+import pytest
+
+from intent.harness.cli import main
+from intent.harness.experiments.ways import NO_WAYS, lead_after
+from test_habits_preferences import PASS_BY_HANDLE
+
+
+@pytest.fixture
+def two_ways(tmp_path, logic_dir):
+    copy = tmp_path / "logic"
+    shutil.copytree(logic_dir, copy)
+    with open(copy / "fusion.pl", "a", encoding="utf-8") as f:
+        f.write(PASS_BY_HANDLE)
+    return copy
+
+
+@pytest.mark.parametrize("leads, expected", [
+    ([True, True, True], 0), ([False, False, True, True], 2), ([True, False, True], 2),
+    ([True, False], None), ([False], None), ([False, True], 1)])
+def test_lead_after_is_where_the_final_run_of_leads_starts(leads, expected):
+    assert lead_after(leads) == expected
+
+
+def test_each_policy_on_each_way_of_passing_the_knife(two_ways, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--out", str(out),
+                 "--answers", "5", "--no-progress"]) == 0
+    printed = capsys.readouterr().out
+    result = json.loads((out / "ways.json").read_text())
+    assert (result["answers"], result["between"], result["seed"]) == (5, 1, 0)
+    rows = {(r["way"], r["policy"]): r for r in result["rows"]}
+    policies = result["policies"]
+    assert set(rows) == {(way, p) for way in ("r7", "r90") for p in policies}
+    assert all(r["group"] == "knife" and r["task"] == "pass" for r in result["rows"])
+    for r in result["rows"]:
+        assert len(r["interactions"]) == 5 and min(r["interactions"]) >= 1
+        assert r["mean"] == pytest.approx(sum(r["interactions"]) / 5)
+    # the handle way is the rule base's first (OA 0.95 against 0.3): it leads from the start
+    assert all(rows["r90", p]["lead_after"] == 0 for p in policies)
+    # the blade way: never under the paper's fusion, after 2 answers under the default
+    # (the refusals are counted as the way of passing, tests/test_habits_preferences.py)
+    assert rows["r7", "point"]["lead_after"] is None
+    assert rows["r7", "frequencies"]["lead_after"] == 2
+    assert rows["r7", "frequencies"]["mean"] < rows["r7", "point"]["mean"]
+    table = (out / "ways.md").read_text()
+    assert "| knife | pass | r7 | frequencies | 2 answers |" in table
+    assert "| knife | pass | r7 | point | never |" in table
+    assert (out / "fig17_ways.png").stat().st_size > 0
+    assert "| knife | pass | r7 | frequencies | 2 answers |" in printed
+
+
+def test_one_policy_and_the_stock_rule_base(two_ways, tmp_path, capsys):
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--policy", "point",
+                 "--answers", "2", "--json", "--out", ""]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["policies"] == ["point"] and len(result["rows"]) == 2
+    out = tmp_path / "stock"
+    assert main(["experiment", "ways", "--out", str(out), "--answers", "2"]) == 0
+    assert json.loads((out / "ways.json").read_text())["rows"] == []
+    assert NO_WAYS in (out / "ways.md").read_text()
+    assert not (out / "fig17_ways.png").exists()
+
+
+def test_bad_settings_are_one_line(two_ways, capsys):
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--answers", "0",
+                 "--out", ""]) != 0
+    err = capsys.readouterr().err.strip()
+    assert "--answers 0: must be at least 1" in err and "\n" not in err
