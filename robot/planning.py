@@ -65,10 +65,18 @@ def plan_poses(arm, poses, what: str, held=(), free=(0,), lines=()) -> Plan:
         path = arm.plan_line(pos, rot, start_q=start_q)
         if path is None:
             return Plan(tuple(joints), f"{what}: {name} unreachable in a straight line from "
-                                       f"the {poses[i][0]}")
+                                       f"{_place(poses[i][0])}")
         paths.append(path)
         reached[j] = path[-1]
     return Plan(tuple(joints), lines=tuple(paths))
+
+
+def _place(name: str) -> str:
+    """A pose's name as the place a line starts from: "the pre-grasp", "above the spot"."""
+    return name if name.split(" ", 1)[0] in _PREPOSITIONS else f"the {name}"
+
+
+_PREPOSITIONS = {"above", "over", "on", "inside", "below", "under", "beside", "back"}
 
 
 def plan_chain(arm, poses, what: str, jump: float = 1.2) -> Plan:

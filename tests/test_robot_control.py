@@ -263,3 +263,23 @@ def test_chained_lines_are_planned_from_where_the_line_before_ends():
     assert plan.ok
     assert arm.starts == [0.0, 10.0, 0.0]        # line (1, 2) from line (0, 1)'s end
     assert [float(path[-1][0]) for path in plan.lines] == [10.0, 20.0, 10.0]
+
+
+@pytest.mark.parametrize("start, said", [("pre-grasp", "from the pre-grasp"),
+                                         ("above the spot", "from above the spot")])
+def test_an_infeasible_line_names_the_place_it_starts_from(start, said):
+    from robot.planning import plan_poses
+
+    class Arm:
+        def solve_ik(self, pos, rot=None):
+            return np.zeros(6)
+
+        def collides(self, q, held=()):
+            return False
+
+        def plan_line(self, pos, rot=None, start_q=None):
+            return None
+
+    poses = [(start, np.zeros(3), None), ("grasp", np.array([0.0, 0.0, -0.1]), None)]
+    plan = plan_poses(Arm(), poses, "grasp holdingPart(knife)", lines=((0, 1),))
+    assert plan.reason == f"grasp holdingPart(knife): grasp unreachable in a straight line {said}"

@@ -257,7 +257,7 @@ def test_a_blow_is_aimed_through_the_surface_as_deep_as_the_arm_can_draw(monkeyp
         if depth not in tried:
             tried.append(depth)
         if depth > 0.03:
-            return Plan((), "the surface unreachable in a straight line from the above "
+            return Plan((), "the surface unreachable in a straight line from above "
                             "the spot")
         return plan_poses(arm_, poses, *args, **kwargs)
     monkeypatch.setattr(ST, "plan_poses", deep_unreachable)
