@@ -2,22 +2,17 @@
 task done, on a rule base that gives a task several ways (the copy with r90, passing the
 knife by its handle, of tests/test_habits_preferences.py)."""
 import json
-import shutil
 
 import pytest
 
 from intent.harness.cli import main
 from intent.harness.experiments.ways import NO_WAYS, lead_after
-from test_habits_preferences import PASS_BY_HANDLE
+from test_habits_preferences import two_ways_to_pass  # noqa: F401 (the fixture)
 
 
 @pytest.fixture
-def two_ways(tmp_path, logic_dir):
-    copy = tmp_path / "logic"
-    shutil.copytree(logic_dir, copy)
-    with open(copy / "fusion.pl", "a", encoding="utf-8") as f:
-        f.write(PASS_BY_HANDLE)
-    return copy
+def two_ways(two_ways_to_pass):  # noqa: F811
+    return two_ways_to_pass
 
 
 @pytest.mark.parametrize("leads, expected", [

@@ -15,6 +15,7 @@ import pytest
 from intent.errors import IntentError, ProfileError
 from intent.habits import DEFAULT_LEARNER, DirichletMixtureLearner, Eq2Learner, make_learner
 from intent.profile import FORMAT, VERSION, Profile
+from test_habits_preferences import two_ways_to_pass  # noqa: F401 (the fixture)
 
 PRIORS = {"use": 0.9, "pass": 0.8, "grasp": 0.6}
 
@@ -420,8 +421,8 @@ def test_a_version_2_profile_of_the_code_before_gets_the_default_policys_frequen
     assert path.read_bytes() == raw
 
 
-def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_before(tmp_path,
-                                                                                  logic_dir):
+def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_before(
+        tmp_path, two_ways_to_pass):
     """tests/data/profile_v2_ways.json was written by the last version-2 code (main c8129c6)
     on the rule base with a second way to pass a knife (r90, tests/test_habits_preferences.py):
     13 answers — the knife passed by the blade, the handle way refused while it came first,
@@ -429,13 +430,8 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
     that code ranked with it (one Reasoner(rule base, profile, seed=0) per scene, the
     default policy). Migrated to version 3 it keeps the group's counts, refusals included,
     gets its ways' acceptances from its history, and ranks exactly as it did."""
-    import shutil
     from intent.reasoner import Reasoner
-    from test_habits_preferences import PASS_BY_HANDLE
-    logic = tmp_path / "logic"
-    shutil.copytree(logic_dir, logic)
-    with open(logic / "fusion.pl", "a", encoding="utf-8") as f:
-        f.write(PASS_BY_HANDLE)
+    logic = two_ways_to_pass
     path = tmp_path / "old.json"
     raw = open(os.path.join(DATA, "profile_v2_ways.json"), "rb").read()
     path.write_bytes(raw)

@@ -49,15 +49,15 @@ def ways_of(reasoner, group: Sequence[str]) -> dict[str, list[str]]:
     return {task: rules for task, rules in by_task.items() if len(rules) > 1}
 
 
-def answer(reasoner, scene: dict, wanted) -> tuple[int, list[dict]]:
+def answer(reasoner, scene: dict, wanted) -> int:
     """One round: the user refuses every proposal until ``wanted(candidate)`` and accepts it.
-    Returns its number of interactions and the ranking it was answered on."""
+    Returns its number of interactions."""
     ranked = reasoner.rank(scene)
     at = next((k for k, c in enumerate(ranked) if wanted(c)), None)
     if at is None:
         raise IntentError("ways: the wanted candidate is not among the proposals")
     reasoner.feedback(scene, ranked[at], refused=ranked[:at])
-    return at + 1, ranked
+    return at + 1
 
 
 def run_way(logic, group: Sequence[str], task: str, way: str, policy: str, *, seed: int,
@@ -72,8 +72,8 @@ def run_way(logic, group: Sequence[str], task: str, way: str, policy: str, *, se
     leads = [_first_way(reasoner, scene, task) == way]      # before any answer
     counts = []
     for _ in range(answers):
-        n, _ = answer(reasoner, scene, lambda c: c["task"] == task and c["rule"] == way)
-        counts.append(n)
+        counts.append(answer(reasoner, scene,
+                             lambda c: c["task"] == task and c["rule"] == way))
         for _ in range(between if others else 0):
             other = draws.choices(list(others), weights=list(others.values()))[0]
             answer(reasoner, scene, lambda c, t=other: c["task"] == t)
