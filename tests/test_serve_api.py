@@ -16,6 +16,7 @@ from intent.harness.serve.sentence import read_part_phrases, read_phrases, sente
 from intent.harness.serve.server import Options, Served, build_controller
 from intent.harness.serve.speech import Speech
 from intent.rulebase import RuleBase
+from test_habits_preferences import two_ways_to_pass  # noqa: F401 (the fixture)
 
 LOCAL = "http://127.0.0.1:8000"
 PAIR = ["bottle", "mug"]
@@ -319,17 +320,12 @@ def test_a_parts_words_are_the_objects_own_else_the_parts_else_its_name(tmp_path
         "Hand you the bottle (grasp the bottle's holding part)?"
 
 
-def test_a_second_way_of_the_task_is_said_by_its_differing_step(tmp_path, logic_dir):
+def test_a_second_way_of_the_task_is_said_by_its_differing_step(two_ways_to_pass):
     """A rule base with two ways to pass a knife (tests/test_habits_preferences.py): the
     two proposals read apart; the other tasks read as before."""
-    import shutil
-
     from intent.reasoner import Reasoner
-    from test_habits_preferences import KNIFE_SCENE, PASS_BY_HANDLE
-    logic = tmp_path / "logic"
-    shutil.copytree(logic_dir, logic)
-    with open(logic / "fusion.pl", "a", encoding="utf-8") as f:
-        f.write(PASS_BY_HANDLE)
+    from test_habits_preferences import KNIFE_SCENE
+    logic = two_ways_to_pass
     ranked = Reasoner(logic, seed=0).rank(KNIFE_SCENE)
     phrases = read_phrases(RuleBase.load(logic))
     parts = read_part_phrases(RuleBase.load(logic))
