@@ -110,12 +110,18 @@ class ActionPreferences:
     def count_ways(self, history: Iterable[Mapping]) -> "ActionPreferences":
         """Add the ways' acceptances of ``history``'s records (``group``, ``task`` and the
         accepted sequence's ``actions``; records without them count nothing): how a
-        version-2 profile, which kept no ways, gets them. Returns ``self``."""
-        for record in history:
+        version-2 profile, which kept no ways, gets them. Returns ``self``; IntentError
+        naming the record (``history[i].actions``) for a part–action of another group."""
+        for i, record in enumerate(history):
             if record.get("actions"):
-                way = self._ways.setdefault(as_group(record["group"]), {}).setdefault(
-                    record["task"], {})
-                for atom in dict.fromkeys(map(as_atom, record["actions"])):
+                group = as_group(record["group"])
+                atoms = list(dict.fromkeys(map(as_atom, record["actions"])))
+                for o, p, a in atoms:
+                    if o not in group:
+                        raise IntentError(f"history[{i}].actions: {a}({o}, {p}) is not of "
+                                          f"group {group_key(group)}")
+                way = self._ways.setdefault(group, {}).setdefault(record["task"], {})
+                for atom in atoms:
                     way.setdefault(atom, [0, 0])[0] += 1
         return self
 

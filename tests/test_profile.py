@@ -474,6 +474,20 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
     assert Profile.load(path).preferences.ways("knife")["pass"][handle] == (0, 1)
 
 
+def test_a_version_2_history_that_cannot_give_its_ways_is_refused_naming_the_record(tmp_path):
+    data = json.loads(open(os.path.join(DATA, "profile_v2_ways.json"), "rb").read())
+    k = next(i for i, r in enumerate(data["history"]) if r["group"] == "knife")
+    data["history"][k]["actions"] = [["mug", "holdingPart", "grasp"]]   # on a knife
+    path = tmp_path / "odd.json"
+    path.write_text(json.dumps(data))
+    before = path.read_bytes()
+    with pytest.raises(ProfileError, match=rf"odd.json: corrupt profile \(field history\[{k}\]"
+                                           r"\.actions: grasp\(mug, holdingPart\) is not of "
+                                           r"group knife\); left untouched"):
+        Profile.load(path)
+    assert path.read_bytes() == before
+
+
 def test_a_version_1_profile_is_saved_as_version_3_keeping_its_history(tmp_path):
     from intent.reasoner import Reasoner
     path = tmp_path / "old.json"
