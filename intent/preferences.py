@@ -74,7 +74,8 @@ class ActionPreferences:
         accepted sequence; ``refused`` the part–action lists of candidates of the same task
         refused before it.
 
-        Everything is checked before anything is counted (a bad atom changes nothing).
+        Everything is checked before anything is counted (a bad atom, or one of an object
+        not in the group, changes nothing).
         """
         group = as_group(group)
         if not isinstance(task, str) or not task:
@@ -85,6 +86,10 @@ class ActionPreferences:
             for atom in map(as_atom, sequence):
                 if atom not in yes and atom not in no:
                     no.append(atom)
+        for o, p, a in yes + no:      # what from_dict refuses is never counted
+            if o not in group:
+                raise IntentError(f"part-action {a}({o}, {p}) is not of group "
+                                  f"{group_key(group)}")
         counts = self._counts.setdefault(group, {})
         way = self._ways.setdefault(group, {}).setdefault(task, {})
         for atom in yes:

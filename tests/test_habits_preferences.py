@@ -40,6 +40,8 @@ def test_a_bad_part_action_or_task_changes_nothing():
         prefs.update("knife", "use", [CUT], refused=[[("knife", "", "grasp")]])
     with pytest.raises(IntentError, match="task must be a name"):
         prefs.update("knife", "", [CUT])
+    with pytest.raises(IntentError, match=r"grasp\(mug, holdingPart\) is not of group knife"):
+        prefs.update("knife", "use", [CUT], refused=[[("mug", "holdingPart", "grasp")]])
     assert prefs.counts("knife") == {HOLD: (1, 0)}
     assert prefs.ways("knife") == {"grasp": {HOLD: (1, 0)}}
 
