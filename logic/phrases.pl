@@ -30,11 +30,16 @@ phrase(insertIn, 1, 'insert the {1}').
 % insertIn(O1, O2): the first into the second's opening.
 phrase(insertIn, 2, 'put the {1} into the {2}').
 
-% part_phrase(Part, Text) and part_phrase(Object, Part, Text): the words for a functional
-% part (parts.pl) when a question names one — to tell two ways of a task apart ("Hand you
-% the knife (grasp the knife's blade)?") — the object's own fact first. A part with no
-% phrase is said from its name ("the knife's cutting part"). Ours: the everyday names of
-% the parts of the objects of ontology.pl, for a listener who hears them read out.
+% action_phrase(Action, Text), part_phrase(Part, Text) and part_phrase(Object, Part, Text):
+% the words for a step's action (actions.pl) and functional part (parts.pl) when a question
+% names a step — to tell two ways of a task apart ("Hand you the knife (hold the knife's
+% blade)?") — a part's object's own fact first. A name with no phrase is said as it is,
+% split into words ("grasp the knife's cutting part"). Ours: everyday words for the
+% actions and for the parts of the objects of ontology.pl, for a listener who hears them.
+action_phrase(grasp, hold).
+action_phrase(placeOn, 'put down').
+action_phrase(insertInTo, 'put in').
+action_phrase(handOver, 'hand over').
 part_phrase(holdingPart, handle).
 part_phrase(poundingPart, head).
 part_phrase(cuttingPart, blade).

@@ -12,7 +12,8 @@ from starlette.testclient import TestClient
 
 from intent.errors import RuleBaseError
 from intent.harness.serve.app import build_app
-from intent.harness.serve.sentence import read_part_phrases, read_phrases, sentence, words
+from intent.harness.serve.sentence import (read_action_phrases, read_part_phrases, read_phrases,
+                                           sentence, words)
 from intent.harness.serve.server import Options, Served, build_controller
 from intent.harness.serve.speech import Speech
 from intent.rulebase import RuleBase
@@ -291,13 +292,18 @@ def test_sentences_come_from_the_rule_base(tmp_path):
                           ("part_phrase(kite, holdingPart, string).",
                            r"phrases.pl:1: part_phrase/3: unknown object kite"),
                           ("part_phrase(holdingPart, 3).",
-                           r"phrases.pl:1: part_phrase/2: the text must be an atom, got 3")]:
+                           r"phrases.pl:1: part_phrase/2: the text must be an atom, got 3"),
+                          ("action_phrase(fly, soar).",
+                           r"phrases.pl:1: action_phrase/2: unknown action fly"),
+                          ("action_phrase(grasp, 3).",
+                           r"phrases.pl:1: action_phrase/2: the text must be an atom, got 3")]:
         (logic / "phrases.pl").write_text(fact + "\n")
         with pytest.raises(RuleBaseError, match=message):
             read_part_phrases(RuleBase.load(logic))
+            read_action_phrases(RuleBase.load(logic))
 
 
-def test_a_parts_words_are_the_objects_own_else_the_parts_else_its_name(tmp_path):
+def test_a_steps_words_are_the_rule_bases_else_its_names(tmp_path):
     rb = RuleBase.load()
     parts = read_part_phrases(rb)
     assert parts[(None, "cuttingPart")] == "blade" and parts[("bottle", "holdingPart")] == "neck"
@@ -318,6 +324,14 @@ def test_a_parts_words_are_the_objects_own_else_the_parts_else_its_name(tmp_path
     # without part phrases: the part's name in words
     assert sentence(bottle, read_phrases(rb), [bottle, bottle_body]) == \
         "Hand you the bottle (grasp the bottle's holding part)?"
+    # the action's words: action_phrase/2, else its name
+    actions = read_action_phrases(rb)
+    assert actions["grasp"] == "hold" and "cutWith" not in actions
+    assert sentence(knife, read_phrases(rb), [knife, knife_body], parts, actions) == \
+        "Hand you the knife (hold the knife's handle)?"
+    cut = {**knife, "rule": "c", "steps": [{**step, "object": "knife", "action": "cutWith"}]}
+    assert sentence(cut, read_phrases(rb), [knife, cut], parts, actions) == \
+        "Hand you the knife (cut with the knife's handle)?"
 
 
 def test_a_second_way_of_the_task_is_said_by_its_differing_step(two_ways_to_pass):
@@ -329,9 +343,10 @@ def test_a_second_way_of_the_task_is_said_by_its_differing_step(two_ways_to_pass
     ranked = Reasoner(logic, seed=0).rank(KNIFE_SCENE)
     phrases = read_phrases(RuleBase.load(logic))
     parts = read_part_phrases(RuleBase.load(logic))
-    said = {c["rule"]: sentence(c, phrases, ranked, parts) for c in ranked}
-    assert said["r90"] == "Hand you the knife (grasp the knife's handle)?"
-    assert said["r7"] == "Hand you the knife (grasp the knife's blade)?"
+    actions = read_action_phrases(RuleBase.load(logic))
+    said = {c["rule"]: sentence(c, phrases, ranked, parts, actions) for c in ranked}
+    assert said["r90"] == "Hand you the knife (hold the knife's handle)?"
+    assert said["r7"] == "Hand you the knife (hold the knife's blade)?"
     assert said["r2"] == "Use the knife?"
     stock = Reasoner(seed=0).rank(KNIFE_SCENE)
     assert [sentence(c, phrases, stock) for c in stock if c["task"] == "pass"] == \

@@ -5,12 +5,14 @@ the text for a task on N objects, ``{1}``, ``{2}`` standing for the proposal's o
 its order; names are the rule base's object names with their camelCase split into words.
 A task with no phrase for its number of objects is said from its own name (``insertIn`` →
 "Insert in the bottle and the mug?"), so a rule base without phrases still reads. When a
-question names a part (the way of a task, below), ``part_phrase(Object, Part, Text)`` and,
-for any object, ``part_phrase(Part, Text)`` give its words ("the knife's blade"); without
-one, the part's name is split into words ("the knife's cutting part").
+question names a step (the way of a task, below), ``action_phrase(Action, Text)`` gives the
+action's words ("hold"), ``part_phrase(Object, Part, Text)`` and, for any object,
+``part_phrase(Part, Text)`` the part's ("the knife's blade"); without them, the names are
+split into words ("grasp the knife's cutting part").
 
-The facts are checked when they are read: an unknown task, object or part, a count that is
-not a positive integer, a placeholder beyond the count or a text that is not an atom is a
+The facts are checked when they are read: an unknown task, action, object or part, a count
+that is not a positive integer, a placeholder beyond the count or a text that is not an atom
+is a
 :class:`~intent.errors.RuleBaseError` naming the file and line.
 """
 from __future__ import annotations
@@ -85,16 +87,38 @@ def read_part_phrases(rulebase) -> dict[tuple[str | None, str], str]:
     return out
 
 
+def read_action_phrases(rulebase) -> dict[str, str]:
+    """``{action: text}`` from the rule base's ``action_phrase/2`` facts (the first wins)."""
+    from intent.rulebase import head_and_body
+
+    out: dict[str, str] = {}
+    for rc in rulebase.clauses():
+        head, body = head_and_body(rc.term)
+        if isinstance(head, list) or getattr(head, "functor", None) != "action_phrase" \
+                or head.arity != 2 or body is not None:
+            continue
+        where = f"{rc.file}:{rc.line}: action_phrase/2"
+        action, text = (_atom(a) for a in head.args)
+        if action not in rulebase.actions:
+            raise RuleBaseError(f"{where}: unknown action {action or head.args[0]} "
+                                f"(declared: {', '.join(rulebase.actions)})")
+        if not text:
+            raise RuleBaseError(f"{where}: the text must be an atom, got {head.args[1]}")
+        out.setdefault(action, text)
+    return out
+
+
 def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str],
              others: Sequence[Mapping] = (),
-             parts: Mapping[tuple[str | None, str], str] | None = None) -> str:
+             parts: Mapping[tuple[str | None, str], str] | None = None,
+             actions: Mapping[str, str] | None = None) -> str:
     """The question for ``candidate`` (a SPEC §8 candidate dict: ``task``, ``objects``).
 
     ``others`` are the other candidates of the round: when one of them is the same task on
     the same objects done another way (a rule base may give a task several fusion rules),
     the question says this one's way, the first step where they differ
-    ("Hand you the knife (grasp the knife's blade)?"), its part in the words of ``parts``
-    (:func:`read_part_phrases`).
+    ("Hand you the knife (hold the knife's blade)?"), its action and part in the words of
+    ``actions`` and ``parts`` (:func:`read_action_phrases`, :func:`read_part_phrases`).
     """
     objects: Sequence[str] = candidate["objects"]
     text = phrases.get((candidate["task"], len(objects)))
@@ -102,12 +126,13 @@ def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str],
         text = f"{words(candidate['task'])} " + " and ".join(f"the {{{k}}}" for k in
                                                               range(1, len(objects) + 1))
     said = PLACEHOLDER.sub(lambda m: words(objects[int(m.group(1)) - 1]), text).strip()
-    how = way(candidate, others, parts)
+    how = way(candidate, others, parts, actions)
     return said[:1].upper() + said[1:] + (f" ({how})" if how else "") + "?"
 
 
 def way(candidate: Mapping, others: Sequence[Mapping],
-        parts: Mapping[tuple[str | None, str], str] | None = None) -> str | None:
+        parts: Mapping[tuple[str | None, str], str] | None = None,
+        actions: Mapping[str, str] | None = None) -> str | None:
     """The step that tells ``candidate`` from the other ways of its task on its objects
     among ``others``, in words: its action and part ("grasp the knife's cutting part"),
     or, when only the step's target differs, the target ("to the table's top"); None if
@@ -122,7 +147,8 @@ def way(candidate: Mapping, others: Sequence[Mapping],
     for k, step in enumerate(candidate["steps"]):
         theirs = [r[k] if k < len(r) else None for r in rivals]
         if any(t is None or _act(t) != _act(step) for t in theirs):
-            return f"{words(step['action'])} {_thing(step['object'], step.get('part'), parts)}"
+            said = (actions or {}).get(step["action"]) or words(step["action"])
+            return f"{said} {_thing(step['object'], step.get('part'), parts)}"
         obj, part = _target(step)
         if obj is not None and any(_target(t) != (obj, part) for t in theirs):
             # "default": the robot's own free place on its table (logic/fusion.pl)
@@ -169,4 +195,5 @@ def _count(term) -> int | None:
     return None
 
 
-__all__ = ["words", "read_phrases", "read_part_phrases", "sentence", "way"]
+__all__ = ["words", "read_phrases", "read_part_phrases", "read_action_phrases", "sentence",
+           "way"]

@@ -29,7 +29,8 @@ from typing import Callable, Sequence
 
 from intent.errors import IntentError, SceneError
 from intent.harness import chain
-from intent.harness.serve.sentence import read_part_phrases, read_phrases, sentence
+from intent.harness.serve.sentence import (read_action_phrases, read_part_phrases,
+                                           read_phrases, sentence)
 from intent.harness.serve.users import Users
 
 
@@ -102,6 +103,7 @@ class Controller:
         self.log = log or (lambda line: print(line, file=sys.stderr, flush=True))
         self.phrases = read_phrases(rulebase)
         self.part_phrases = read_part_phrases(rulebase)
+        self.action_phrases = read_action_phrases(rulebase)
         self.max_group = max(rulebase.group_sizes or (1,))
         self._lock = threading.RLock()
         self._listeners: list[Callable[[str, dict], None]] = []
@@ -477,7 +479,7 @@ class Controller:
                "interval": [cand["bel"], cand["pl"]], "mu": cand["mu"],
                "sentence": sentence(cand, self.phrases,
                                     proposals.candidates if proposals is not None else (),
-                                    self.part_phrases),
+                                    self.part_phrases, self.action_phrases),
                "parts": _parts(cand["steps"])}
         return out
 
