@@ -34,14 +34,8 @@ def words(name: str) -> str:
 def read_phrases(rulebase) -> dict[tuple[str, int], str]:
     """``{(task, n): text}`` from the rule base's ``phrase/3`` facts (the first one of a
     (task, n) wins, as in rule file order)."""
-    from intent.rulebase import head_and_body
-
     out: dict[tuple[str, int], str] = {}
-    for rc in rulebase.clauses():
-        head, body = head_and_body(rc.term)
-        if isinstance(head, list) or getattr(head, "functor", None) != "phrase" \
-                or head.arity != 3 or body is not None:
-            continue
+    for rc, head in _facts(rulebase, "phrase", (3,)):
         where = f"{rc.file}:{rc.line}"
         task, count, text = (_atom(a) for a in head.args)
         if task not in rulebase.tasks:
@@ -65,14 +59,8 @@ def read_phrases(rulebase) -> dict[tuple[str, int], str]:
 def read_part_phrases(rulebase) -> dict[tuple[str | None, str], str]:
     """``{(object, part): text}`` from the rule base's ``part_phrase/3`` facts and
     ``{(None, part): text}`` from its ``part_phrase/2`` facts (the first of each wins)."""
-    from intent.rulebase import head_and_body
-
     out: dict[tuple[str | None, str], str] = {}
-    for rc in rulebase.clauses():
-        head, body = head_and_body(rc.term)
-        if isinstance(head, list) or getattr(head, "functor", None) != "part_phrase" \
-                or head.arity not in (2, 3) or body is not None:
-            continue
+    for rc, head in _facts(rulebase, "part_phrase", (2, 3)):
         where = f"{rc.file}:{rc.line}: part_phrase/{head.arity}"
         names = [_atom(a) for a in head.args]
         obj, part, text = names if head.arity == 3 else [None, *names]
@@ -89,14 +77,8 @@ def read_part_phrases(rulebase) -> dict[tuple[str | None, str], str]:
 
 def read_action_phrases(rulebase) -> dict[str, str]:
     """``{action: text}`` from the rule base's ``action_phrase/2`` facts (the first wins)."""
-    from intent.rulebase import head_and_body
-
     out: dict[str, str] = {}
-    for rc in rulebase.clauses():
-        head, body = head_and_body(rc.term)
-        if isinstance(head, list) or getattr(head, "functor", None) != "action_phrase" \
-                or head.arity != 2 or body is not None:
-            continue
+    for rc, head in _facts(rulebase, "action_phrase", (2,)):
         where = f"{rc.file}:{rc.line}: action_phrase/2"
         action, text = (_atom(a) for a in head.args)
         if action not in rulebase.actions:
@@ -171,6 +153,17 @@ def _thing(obj: str, part: str | None, parts=None) -> str:
     parts = parts or {}
     said = parts.get((obj, part)) or parts.get((None, part)) or words(part)
     return f"the {words(obj)}'s {said}"
+
+
+def _facts(rulebase, functor: str, arities: tuple[int, ...]):
+    """``(clause, head)`` of the rule base's facts ``functor/arity``, in rule file order."""
+    from intent.rulebase import head_and_body
+
+    for rc in rulebase.clauses():
+        head, body = head_and_body(rc.term)
+        if not isinstance(head, list) and getattr(head, "functor", None) == functor \
+                and head.arity in arities and body is None:
+            yield rc, head
 
 
 def _atom(term) -> str | None:
