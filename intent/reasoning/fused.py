@@ -325,7 +325,7 @@ def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
         if no:
             evidence.append(Evidence("way", (*about, instance.task), 0.0, 0.0, -1,
                                      int(yes), int(no), s))
-            choice *= 1.0 - no / (yes + no + s)       # Pl of [k/(N+s), 1 − j/(N+s)]
+            choice *= yielded(0.0, 0.0, yes, no, s)[1]    # the answers alone: the IDM's Pl
     return choice
 
 
