@@ -86,10 +86,9 @@ class ActionPreferences:
             for atom in map(as_atom, sequence):
                 if atom not in yes and atom not in no:
                     no.append(atom)
-        for o, p, a in yes + no:      # what from_dict refuses is never counted
-            if o not in group:
-                raise IntentError(f"part-action {a}({o}, {p}) is not of group "
-                                  f"{group_key(group)}")
+        foreign = _outside(group, yes + no)      # what from_dict refuses is never counted
+        if foreign:
+            raise IntentError(f"part-action {foreign} is not of group {group_key(group)}")
         counts = self._counts.setdefault(group, {})
         way = self._ways.setdefault(group, {}).setdefault(task, {})
         for atom in yes:
@@ -121,10 +120,10 @@ class ActionPreferences:
             if record.get("actions"):
                 group = as_group(record["group"])
                 atoms = list(dict.fromkeys(map(as_atom, record["actions"])))
-                for o, p, a in atoms:
-                    if o not in group:
-                        raise IntentError(f"history[{i}].actions: {a}({o}, {p}) is not of "
-                                          f"group {group_key(group)}")
+                foreign = _outside(group, atoms)
+                if foreign:
+                    raise IntentError(f"history[{i}].actions: {foreign} is not of group "
+                                      f"{group_key(group)}")
                 way = self._ways.setdefault(group, {}).setdefault(record["task"], {})
                 for atom in atoms:
                     way.setdefault(atom, [0, 0])[0] += 1
@@ -194,6 +193,15 @@ class ActionPreferences:
             if ways:
                 prefs._ways[group] = ways
         return prefs
+
+
+def _outside(group: Group, atoms) -> str:
+    """The first of ``atoms`` whose object is not in ``group``, as ``action(object, part)``;
+    "" if every one is of the group."""
+    for o, p, a in atoms:
+        if o not in group:
+            return f"{a}({o}, {p})"
+    return ""
 
 
 def _entry(atom: Atom, count: list[int]) -> dict:

@@ -305,14 +305,21 @@ def migrate(data: dict) -> dict:
     version 1 gets empty preferences; version 2 keeps its per-group entries and gets its
     ways' acceptances from its history. Expects the fields :func:`_parse` checks; a
     version-3 content is returned unchanged."""
+    if data.get("version") not in (1, 2):
+        return data
+    return {**data, "version": VERSION, "preferences": _preferences(data).to_dict()}
+
+
+def _preferences(data: dict) -> ActionPreferences:
+    """The action preferences of a profile's content of any version, as version 3 has them
+    (:func:`migrate`); IntentError naming the bad field."""
     version = data.get("version")
     if version == 1:
-        return {**data, "version": VERSION, "preferences": {}}
+        return ActionPreferences()
     if version == 2:
-        preferences = ActionPreferences.from_dict(data["preferences"], version=2)
-        return {**data, "version": VERSION,
-                "preferences": preferences.count_ways(data["history"]).to_dict()}
-    return data
+        return ActionPreferences.from_dict(data["preferences"], version=2).count_ways(
+            data["history"])
+    return ActionPreferences.from_dict(data["preferences"])
 
 
 def _parse(path: Path, raw: bytes) -> tuple[Learner, list[dict], int, ActionPreferences]:
@@ -375,7 +382,7 @@ def _parse(path: Path, raw: bytes) -> tuple[Learner, list[dict], int, ActionPref
     if version > 1 and "preferences" not in data:
         raise ProfileError(f"{name}: corrupt profile (field preferences: missing); {untouched}")
     try:
-        preferences = ActionPreferences.from_dict(migrate(data)["preferences"])
+        preferences = _preferences(data)
     except IntentError as exc:
         raise ProfileError(f"{name}: corrupt profile (field {short_text(str(exc), 200)}); "
                            f"{untouched}") from None
