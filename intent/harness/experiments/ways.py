@@ -95,7 +95,7 @@ def lead_after(leads: Sequence[bool]) -> int | None:
 
 
 def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int = BETWEEN,
-             policies: Sequence[str] | None = None, groups=None, progress=None) -> dict:
+             policies: Sequence[str] | None = None) -> dict:
     """Every way of every task with several ways, under every policy (module docstring)."""
     from intent.reasoner import Reasoner
     from intent.reasoning.policy import MODES
@@ -107,17 +107,13 @@ def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int 
     probe = Reasoner(logic, seed=seed)
     known = set(probe.rulebase.objects)
     runs: list[tuple] = []
-    for group in groups or simulated.GROUPS:
+    for group in simulated.GROUPS:
         if not set(group) <= known:
             continue
         for task, rules in ways_of(probe, group).items():
             runs += [(group, task, rule, policy) for rule in rules for policy in policies]
-    rows = []
-    for group, task, rule, policy in runs:
-        rows.append(run_way(logic, group, task, rule, policy, seed=seed, answers=answers,
-                            between=between))
-        if progress is not None:
-            progress(1)
+    rows = [run_way(logic, group, task, rule, policy, seed=seed, answers=answers,
+                    between=between) for group, task, rule, policy in runs]
     return {"seed": seed, "answers": answers, "between": between, "policies": list(policies),
             "rows": rows}
 
@@ -143,8 +139,8 @@ NO_WAYS = ("No task of the simulated subjects' groups has more than one way in t
 
 
 def _other_tasks(reasoner, group, task) -> dict[str, float]:
-    """The group's other tasks with the first subject's probabilities, renormalised (equal
-    weights for a group the subjects do not define)."""
+    """The group's other tasks (those of its candidates) weighted by the first subject's
+    probabilities of them (equal weights for a group the subjects do not define)."""
     tasks = [t for t in dict.fromkeys(c["task"] for c in reasoner.rank(scene_of(group)))
              if t != task]
     defined = simulated.SUBJECTS[0].distributions.get(tuple(group), {})
