@@ -44,10 +44,10 @@ def test_each_policy_on_each_way_of_passing_the_knife(two_ways, tmp_path, capsys
     assert rows["r7", "frequencies"]["lead_after"] == 2
     assert rows["r7", "frequencies"]["mean"] < rows["r7", "point"]["mean"]
     table = (out / "ways.md").read_text()
-    assert "| knife | pass | r7 | frequencies | 2 answers |" in table
-    assert "| knife | pass | r7 | point | never |" in table
+    assert "| knife | pass | r7 | frequencies | 5 of 5 | 2 answers |" in table
+    assert "| knife | pass | r7 | point | 5 of 5 | never |" in table
     assert (out / "fig17_ways.png").stat().st_size > 0
-    assert "| knife | pass | r7 | frequencies | 2 answers |" in printed
+    assert "| knife | pass | r7 | frequencies | 5 of 5 | 2 answers |" in printed
 
 
 def test_one_policy_and_the_stock_rule_base(two_ways, tmp_path, capsys):
@@ -67,3 +67,46 @@ def test_bad_settings_are_one_line(two_ways, capsys):
                  "--out", ""]) != 0
     err = capsys.readouterr().err.strip()
     assert "--answers 0: must be at least 1" in err and "\n" not in err
+
+
+def test_a_user_who_mixes_the_ways(two_ways, tmp_path):
+    """--consistency P: each pass wants the user's way with probability P, else the other
+    way, drawn from a generator of its own (the same for every policy); the learning policy
+    ends with the usual way on top for both users, the paper's fusion never has the blade."""
+    import random
+    out = tmp_path / "mixed"
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--consistency", "0.8",
+                 "--answers", "40", "--policy", "frequencies", "--out", str(out),
+                 "--no-progress"]) == 0
+    result = json.loads((out / "ways.json").read_text())
+    assert result["consistency"] == 0.8
+    draws, wanted = random.Random("0:ways"), 0
+    for _ in range(40):
+        if draws.random() < 0.8:
+            wanted += 1
+        else:
+            draws.choice(["the other way"])    # the one other way: the same draw is used
+    rows = {r["way"]: r for r in result["rows"]}
+    assert {r["wanted_way"] for r in rows.values()} == {wanted}
+    assert 20 < wanted < 40                       # the user did mix the ways
+    for r in rows.values():
+        assert r["lead_after"] is not None and r["lead_after"] <= 40
+    table = (out / "ways.md").read_text()
+    assert "p = 0.8" in table and f"| {wanted} of 40 |" in table
+    # the paper's fusion on the same draws: the blade way never leads
+    point = tmp_path / "point"
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--consistency", "0.8",
+                 "--answers", "40", "--policy", "point", "--out", str(point),
+                 "--no-progress"]) == 0
+    point_rows = {r["way"]: r for r in json.loads((point / "ways.json").read_text())["rows"]}
+    assert point_rows["r7"]["lead_after"] is None
+    assert point_rows["r7"]["wanted_way"] == wanted
+    assert rows["r7"]["mean"] < point_rows["r7"]["mean"]
+
+
+@pytest.mark.parametrize("value", ["1.5", "-0.1", "nan"])
+def test_a_consistency_outside_0_1_is_one_line(two_ways, capsys, value):
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--consistency", value,
+                 "--out", ""]) != 0
+    err = capsys.readouterr().err.strip()
+    assert f"--consistency {value}: must be in [0, 1]" in err and "\n" not in err

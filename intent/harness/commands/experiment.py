@@ -56,6 +56,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--between", type=int, default=1,
                         help="ways: answers for the group's other tasks after each "
                              "(default: %(default)s)")
+    parser.add_argument("--consistency", type=float, default=1.0, metavar="P",
+                        help="ways: the probability that each of the task's answers wants "
+                             "the user's way, else another way of the task (default: "
+                             "%(default)s, always)")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr")
 
@@ -77,6 +81,8 @@ def run(args) -> int:
         raise IntentError(f"--policy {args.policy}: expected one of {', '.join(MODES)}")
     if not 0.0 < args.alpha <= 1.0:
         raise IntentError(f"--alpha {args.alpha}: must be in (0, 1]")
+    if not 0.0 <= args.consistency <= 1.0:        # also refuses NaN
+        raise IntentError(f"--consistency {args.consistency}: must be in [0, 1]")
     if not args.records and not 1 <= args.subjects <= 3:
         raise IntentError(f"--subjects {args.subjects}: between 1 and 3 are defined")
     if not args.records and args.records_per_group <= args.test_size:
@@ -90,7 +96,8 @@ def run(args) -> int:
                     policy=args.policy, replication_seed=args.replication_seed,
                     logic=args.logic, out=out_dir.prepare(args.out) if args.out else None,
                     replications=args.replications, progress=not args.no_progress,
-                    ways_answers=args.answers, ways_between=args.between)
+                    ways_answers=args.answers, ways_between=args.between,
+                    ways_consistency=args.consistency)
     result = run_experiment(args.experiment, config)
     if args.json:
         json_stdout.emit(result, indent=1)

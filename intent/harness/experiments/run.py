@@ -73,6 +73,7 @@ class Config:
     progress: bool = True
     ways_answers: int = 12                # ways: answers for the task with ways, per run
     ways_between: int = 1                 # ways: other tasks' answers after each of them
+    ways_consistency: float = 1.0         # ways: p that an answer wants the user's way
 
 
 @dataclass
@@ -355,7 +356,7 @@ def _ways_experiment(config: Config) -> dict:
     task), so it runs on Reasoners of its own, without the shared training runs."""
     from intent.harness.experiments import figures, ways
     result = ways.run_ways(config.logic, seed=config.seed, answers=config.ways_answers,
-                           between=config.ways_between,
+                           between=config.ways_between, consistency=config.ways_consistency,
                            policies=(config.policy,) if config.policy else None)
     if config.out is not None:
         out = Path(config.out)

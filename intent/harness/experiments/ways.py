@@ -4,8 +4,9 @@ The stock rule base has one fusion rule per task of a group (SPEC §4), so its e
 never ask it. A rule base of one's own may give a task several ways (``intent lint
 --alternatives``; ``logic/README.md``): passing a knife by its blade or by its handle. This
 experiment takes every task of the simulated subjects' groups (:mod:`.subjects`) that has
-more than one way in the rule base, and for each of its ways, a simulated user who always
-wants the task done that way:
+more than one way in the rule base, and for each of its ways, a simulated user who wants the
+task done that way (*the user's way*) — always, or with probability ``consistency`` at each
+of the task's answers and else by one of the task's other ways, drawn evenly:
 
 * the user answers ``answers`` times for that task, each answer followed by ``between``
   answers for the group's other tasks, drawn from the first subject's distribution over them
@@ -14,13 +15,14 @@ wants the task done that way:
 * every answer is one round of the confirmation loop (SPEC §6.2): the user refuses each
   proposal until the one they want, then accepts it; the refused candidates of the same task
   teach the way (:mod:`intent.preferences`);
-* the same draws for every policy (``random.Random(seed)``), each on a fresh Reasoner with no
-  profile, seeded by ``seed`` for its tie-breaking.
+* the same draws for every policy and every consistency (the other tasks from
+  ``random.Random(seed)``, the ways from a generator of their own), each run on a fresh
+  Reasoner with no profile, seeded by ``seed`` for its tie-breaking.
 
 Reported per (group, task, way, policy): the interactions of each of the task's answers, their
-mean, and ``lead_after`` — the number of the task's answers after which the user's way is
-proposed before every other way of the task and stays so (0: it led from the start; None:
-not within the run).
+mean, how many of the answers wanted the user's way, and ``lead_after`` — the number of the
+task's answers after which the user's way is proposed before every other way of the task and
+stays so (0: it led from the start; None: not within the run).
 """
 from __future__ import annotations
 
@@ -33,6 +35,7 @@ from intent.harness.experiments.records import format_group
 
 ANSWERS = 12          # answers for the task with ways, per run
 BETWEEN = 1           # answers for the group's other tasks after each of them
+CONSISTENCY = 1.0     # the probability that an answer for the task wants the user's way
 
 
 def scene_of(group: Sequence[str]) -> dict:
@@ -61,26 +64,35 @@ def answer(reasoner, scene: dict, wanted) -> int:
 
 
 def run_way(logic, group: Sequence[str], task: str, way: str, policy: str, *, seed: int,
-            answers: int = ANSWERS, between: int = BETWEEN) -> dict:
-    """One simulated user who wants ``task`` done by rule ``way``, under ``policy``."""
+            answers: int = ANSWERS, between: int = BETWEEN,
+            consistency: float = CONSISTENCY, ways: Sequence[str] = ()) -> dict:
+    """One simulated user who wants ``task`` done by rule ``way``, under ``policy``: at each
+    of the task's answers by ``way`` with probability ``consistency``, else by one of the
+    task's other ``ways``."""
     from intent.reasoner import Reasoner
 
     reasoner = Reasoner(logic, seed=seed, policy=policy)
     scene = scene_of(group)
     others = _other_tasks(reasoner, group, task)
+    other_ways = [w for w in ways if w != way]
     draws = random.Random(seed)
+    way_draws = random.Random(f"{seed}:ways")
     leads = [_first_way(reasoner, scene, task) == way]      # before any answer
-    counts = []
+    counts, wanted_way = [], 0
     for _ in range(answers):
+        wanted = way
+        if other_ways and way_draws.random() >= consistency:
+            wanted = way_draws.choice(other_ways)
+        wanted_way += wanted == way
         counts.append(answer(reasoner, scene,
-                             lambda c: c["task"] == task and c["rule"] == way))
+                             lambda c, w=wanted: c["task"] == task and c["rule"] == w))
         for _ in range(between if others else 0):
             other = draws.choices(list(others), weights=list(others.values()))[0]
             answer(reasoner, scene, lambda c, t=other: c["task"] == t)
         leads.append(_first_way(reasoner, scene, task) == way)
     return {"group": format_group(tuple(group)), "task": task, "way": way, "policy": policy,
             "interactions": counts, "mean": sum(counts) / len(counts),
-            "lead_after": lead_after(leads)}
+            "wanted_way": wanted_way, "lead_after": lead_after(leads)}
 
 
 def lead_after(leads: Sequence[bool]) -> int | None:
@@ -95,7 +107,7 @@ def lead_after(leads: Sequence[bool]) -> int | None:
 
 
 def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int = BETWEEN,
-             policies: Sequence[str] | None = None) -> dict:
+             consistency: float = CONSISTENCY, policies: Sequence[str] | None = None) -> dict:
     """Every way of every task with several ways, under every policy (module docstring)."""
     from intent.reasoner import Reasoner
     from intent.reasoning.policy import MODES
@@ -103,6 +115,8 @@ def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int 
     if answers < 1 or between < 0:
         raise IntentError(f"ways: answers {answers} must be at least 1, between {between} "
                           "at least 0")
+    if not 0.0 <= consistency <= 1.0:      # also refuses NaN
+        raise IntentError(f"ways: consistency {consistency} must be in [0, 1]")
     policies = tuple(policies or MODES)
     probe = Reasoner(logic, seed=seed)
     known = set(probe.rulebase.objects)
@@ -111,25 +125,31 @@ def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int 
         if not set(group) <= known:
             continue
         for task, rules in ways_of(probe, group).items():
-            runs += [(group, task, rule, policy) for rule in rules for policy in policies]
+            runs += [(group, task, rule, policy, rules) for rule in rules
+                     for policy in policies]
     rows = [run_way(logic, group, task, rule, policy, seed=seed, answers=answers,
-                    between=between) for group, task, rule, policy in runs]
-    return {"seed": seed, "answers": answers, "between": between, "policies": list(policies),
-            "rows": rows}
+                    between=between, consistency=consistency, ways=rules)
+            for group, task, rule, policy, rules in runs]
+    return {"seed": seed, "answers": answers, "between": between,
+            "consistency": consistency, "policies": list(policies), "rows": rows}
 
 
 def table(result: dict) -> str:
     """The result as a Markdown table (``ways.md``)."""
+    consistency = result["consistency"]
+    wants = ("" if consistency == 1
+             else f", the user's way wanted at each with p = {consistency:g}")
     lines = [f"# Learning the user's way of a task ({result['answers']} answers for the "
-             f"task, {result['between']} for the group's other tasks after each; seed "
+             f"task, {result['between']} for the group's other tasks after each{wants}; seed "
              f"{result['seed']})", ""]
     if not result["rows"]:
         return "\n".join(lines + [NO_WAYS, ""])
-    lines += ["| group | task | the user's way | policy | leads after | mean interactions |",
-              "|---|---|---|---|---|---|"]
+    lines += ["| group | task | the user's way | policy | wanted | leads after | "
+              "mean interactions |", "|---|---|---|---|---|---|---|"]
     for r in result["rows"]:
         lead = "never" if r["lead_after"] is None else f"{r['lead_after']} answers"
-        lines.append(f"| {r['group']} | {r['task']} | {r['way']} | {r['policy']} | {lead} | "
+        lines.append(f"| {r['group']} | {r['task']} | {r['way']} | {r['policy']} | "
+                     f"{r['wanted_way']} of {len(r['interactions'])} | {lead} | "
                      f"{r['mean']:.2f} |")
     return "\n".join(lines + [""])
 
@@ -154,5 +174,5 @@ def _first_way(reasoner, scene, task) -> str:
     return next(c["rule"] for c in reasoner.rank(scene) if c["task"] == task)
 
 
-__all__ = ["ANSWERS", "BETWEEN", "NO_WAYS", "scene_of", "ways_of", "answer", "run_way",
-           "lead_after", "run_ways", "table"]
+__all__ = ["ANSWERS", "BETWEEN", "CONSISTENCY", "NO_WAYS", "scene_of", "ways_of", "answer",
+           "run_way", "lead_after", "run_ways", "table"]
