@@ -354,16 +354,15 @@ def run_experiment(name: str, config: Config) -> dict:
 def _ways_experiment(config: Config) -> dict:
     """The ways experiment reads a rule base the others refuse (several fusion rules for a
     task), so it runs on Reasoners of its own, without the shared training runs."""
-    from intent.harness.experiments import figures, ways
+    from intent.harness.experiments import ways
     result = ways.run_ways(config.logic, seed=config.seed, answers=config.ways_answers,
                            between=config.ways_between, consistency=config.ways_consistency,
                            policies=(config.policy,) if config.policy else None)
     if config.out is not None:
         out = Path(config.out)
         out.mkdir(parents=True, exist_ok=True)
-        (out / "ways.json").write_text(json.dumps(result, indent=1) + "\n")
+        _write_part(out, "ways", result)
         (out / "ways.md").write_text(ways.table(result))
-        figures.draw("ways", result, out)
     return result
 
 
@@ -371,7 +370,7 @@ def write_outputs(name: str, result: dict, config: Config, ctx: Context) -> list
     """PNG figures and JSON per experiment; ``all`` adds report.md. The simulated subjects
     the experiment measured go to ``subjects/`` as records files; ``replications`` measures
     only its own seeds' subjects (regenerated from the seeds), so it writes none."""
-    from intent.harness.experiments import figures, report
+    from intent.harness.experiments import report
     out = Path(config.out)
     out.mkdir(parents=True, exist_ok=True)
     parts = result if name == "all" else {name: result}
@@ -380,13 +379,18 @@ def write_outputs(name: str, result: dict, config: Config, ctx: Context) -> list
         written += [write_records(out / "subjects" / f"{s.name}.csv", s.records)
                     for s in ctx.stream]
     for part, data in parts.items():
-        path = out / f"{part}.json"
-        path.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
-        written.append(path)
-        written.extend(figures.draw(part, data, out))
+        written += _write_part(out, part, data)
     if name == "all":
         written.append(report.write(result, out, describe(config, ctx)))
     return written
+
+
+def _write_part(out: Path, part: str, data: dict) -> list[Path]:
+    """One experiment's ``<part>.json`` and its PNG figures in ``out``."""
+    from intent.harness.experiments import figures
+    path = out / f"{part}.json"
+    path.write_text(json.dumps(data, indent=1) + "\n")
+    return [path, *figures.draw(part, data, out)]
 
 
 def describe(config: Config, ctx: Context) -> dict:
