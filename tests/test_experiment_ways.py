@@ -36,6 +36,9 @@ def test_each_policy_on_each_way_of_passing_the_knife(two_ways, tmp_path, capsys
     for r in result["rows"]:
         assert len(r["interactions"]) == 5 and min(r["interactions"]) >= 1
         assert r["mean"] == pytest.approx(sum(r["interactions"]) / 5)
+        assert len(r["between"]) == 5 and min(r["between"]) >= 1     # one other after each
+        assert r["mean_every"] == pytest.approx((sum(r["interactions"]) + sum(r["between"]))
+                                                / 10)
     # the handle way is the rule base's first (OA 0.95 against 0.3): it leads from the start
     assert all(rows["r90", p]["lead_after"] == 0 for p in policies)
     # the blade way: never under the paper's fusion, after 2 answers under the default
@@ -43,8 +46,13 @@ def test_each_policy_on_each_way_of_passing_the_knife(two_ways, tmp_path, capsys
     assert rows["r7", "point"]["lead_after"] is None
     assert rows["r7", "frequencies"]["lead_after"] == 2
     assert rows["r7", "frequencies"]["mean"] < rows["r7", "point"]["mean"]
+    # a way the user never takes falls below the knife's other tasks: fewer interactions over
+    # every answer than the paper's fusion, which keeps both ways of passing on top
+    for way in ("r7", "r90"):
+        assert rows[way, "frequencies"]["mean_every"] < rows[way, "point"]["mean_every"]
     table = (out / "ways.md").read_text()
     assert "| knife | pass | r7 | frequencies | 5 of 5 | 2 answers |" in table
+    assert "(the task) | (every answer) |" in table
     assert "| knife | pass | r7 | point | 5 of 5 | never |" in table
     assert (out / "fig17_ways.png").stat().st_size > 0
     assert "| knife | pass | r7 | frequencies | 5 of 5 | 2 answers |" in printed
@@ -102,6 +110,10 @@ def test_a_user_who_mixes_the_ways(two_ways, tmp_path):
     assert point_rows["r7"]["lead_after"] is None
     assert point_rows["r7"]["wanted_way"] == wanted
     assert rows["r7"]["mean"] < point_rows["r7"]["mean"]
+    assert rows["r7"]["mean_every"] < point_rows["r7"]["mean_every"]
+    # the usual way leads from the start for the handle-way user: the blade passes' answers
+    # refuse the handle way only as often as they happen, whichever came first
+    assert rows["r90"]["lead_after"] == 0
 
 
 @pytest.mark.parametrize("value", ["1.5", "-0.1", "nan"])
@@ -110,3 +122,10 @@ def test_a_consistency_outside_0_1_is_one_line(two_ways, capsys, value):
                  "--out", ""]) != 0
     err = capsys.readouterr().err.strip()
     assert f"--consistency {value}: must be in [0, 1]" in err and "\n" not in err
+
+
+def test_the_figure_puts_each_answer_in_the_order_answered():
+    from intent.harness.experiments.figures import _in_answer_order
+    assert _in_answer_order([1, 2], [3, 4], 1) == [1, 3, 2, 4]
+    assert _in_answer_order([1, 2], [3, 4, 5, 6], 2) == [1, 3, 4, 2, 5, 6]
+    assert _in_answer_order([1, 2], [], 0) == [1, 2]

@@ -222,38 +222,55 @@ PASS_BY_HANDLE = Instance("r90", "pass", G, (("knife", "holdingPart"),),
 
 
 @pytest.mark.parametrize("mode", ["yielding", "shared", "frequencies"])
-def test_a_ways_refusals_lower_that_way_of_that_task_alone(mode):
-    """Contours by hand: a way's IDM Pl 1 − j/(k + j + s) multiplies the contour of the
-    candidates of that task that use the part-action, and nothing else; the group's answers
-    about the part-action (here the handle grasp accepted 4 times, for grasp) are apart."""
+def test_a_ways_answers_order_the_ways_of_that_task_alone(mode):
+    """Contours by hand: where the task has two ways in the frame, each part-action of a way
+    has the IDM Pl 1 − j/(N_T + s), j = N_T − k of the task's N_T answers did without it, and
+    it multiplies the contour of that task's candidates that use it, nothing else; the
+    group's answers about the part-action (the handle grasp accepted 5 times) are apart."""
     policy = EvidencePolicy(mode=mode)
     s = policy.acceptance_strength
     instances = ALL + [PASS_BY_HANDLE]
-    hold = ("knife", "holdingPart", "grasp")
-    group = {hold: (4, 0)}
-    plain = UserEvidence(6, {"grasp": 4, "pass": 2}, group)
-    ways = UserEvidence(6, {"grasp": 4, "pass": 2}, group,
-                        ways={"pass": {hold: (1, 3)}, "grasp": {hold: (4, 0)}})
-    before = {c.instance.rule: c.share for c in fuse_all(instances, KNIFE, PRIORS,
-                                                         policy=policy, priors=PRIORS,
-                                                         user=plain)}
-    after = {c.instance.rule: c.share for c in fuse_all(instances, KNIFE, PRIORS,
-                                                        policy=policy, priors=PRIORS,
-                                                        user=ways)}
+    hold, blade = ("knife", "holdingPart", "grasp"), ("knife", "cuttingPart", "grasp")
+    group = {hold: (5, 0), blade: (3, 0)}
+    tasks = {"grasp": 4, "pass": 4}          # pass by the handle once, by the blade 3 times
+
+    def by_rule(user, frame=instances):
+        return {c.instance.rule: c.share for c in fuse_all(frame, KNIFE, PRIORS, policy=policy,
+                                                           priors=PRIORS, user=user)}
+
+    before = by_rule(UserEvidence(8, tasks, group))
+    ways = {"pass": {hold: (1, 0), blade: (3, 0)}, "grasp": {hold: (4, 0)}}
+    after = by_rule(UserEvidence(8, tasks, group, ways=ways))
     contour = dict(before)
-    contour["r90"] *= 1 - 3 / (1 + 3 + s)
+    contour["r90"] *= 1 - 3 / (4 + s)
+    contour[PASS.rule] *= 1 - 1 / (4 + s)
     assert after == pytest.approx(normalised(contour))
-    # without refusals a way changes nothing, and lists no evidence
-    unrefused = UserEvidence(6, {"grasp": 4, "pass": 2}, group, ways={"grasp": {hold: (4, 0)}})
-    fused = fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS, user=unrefused)
-    assert {c.instance.rule: c.share for c in fused} == before
-    assert not any(e.kind == "way" for c in fused for e in c.evidence)
+    # the same whichever way was proposed first: the refusals counted at the answers
+    # (the handle refused before each blade pass) add nothing to the answers that did without
+    refused = {"pass": {hold: (1, 3), blade: (3, 0)}, "grasp": {hold: (4, 0)}}
+    assert by_rule(UserEvidence(8, tasks, group, ways=refused)) == pytest.approx(after)
+    # ... but are its floor: refusals the task's answers do not explain still count
+    floor = {"pass": {hold: (1, 5), blade: (3, 0)}}
+    contour = dict(before)
+    contour["r90"] *= 1 - 5 / (6 + s)
+    contour[PASS.rule] *= 1 - 1 / (4 + s)
+    assert by_rule(UserEvidence(8, tasks, group, ways=floor)) == pytest.approx(
+        normalised(contour))
+    # a task with one way in the frame has no way to choose: its answers change nothing
+    assert by_rule(UserEvidence(8, tasks, group, ways=ways), ALL) == by_rule(
+        UserEvidence(8, tasks, group), ALL)
     handle = [c for c in fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS,
-                                  user=ways) if c.instance.rule == "r90"][0]
+                                  user=UserEvidence(8, tasks, group, ways=ways))
+              if c.instance.rule == "r90"][0]
     way = [e for e in handle.evidence if e.kind == "way"][0]
     assert (way.label, way.interval.bel, way.interval.pl) == \
         ("pass by grasp(knife, holdingPart)", 1 / (4 + s), pytest.approx(1 - 3 / (4 + s)))
     assert "the user's answers for pass: 1 yes, 3 no" in "\n".join(handle.explain())
+    # a way the task's answers always used lists no evidence
+    always = {"pass": {hold: (4, 0)}}
+    fused = fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS,
+                     user=UserEvidence(8, tasks, group, ways=always))
+    assert not any(e.kind == "way" and e.about[:3] == hold for c in fused for e in c.evidence)
 
 
 def test_no_plausible_candidate_gives_zero_shares_not_nan():

@@ -190,7 +190,8 @@ def handle_over_blade(reasoner, passes_so_far):
     """Whether the handle way of passing should still come first, re-derived from the
     formula of docs/ds.md: the two ways share the task's frequency and habit, so they differ
     in their grasp alone — the OA marginal at reliability ρ_c ⊕ the user's answers about it
-    on the knife, and, for the refused handle, the way's IDM Pl s/(j + s) after j refusals."""
+    on the knife, and, for the handle, the way's IDM Pl s/(k + s) after k passes that did
+    without it."""
     from intent.reasoning.policy import EvidencePolicy, yielded
     policy = EvidencePolicy()
     s = policy.acceptance_strength
@@ -203,8 +204,7 @@ def handle_over_blade(reasoner, passes_so_far):
     return handle > blade
 
 
-def test_the_users_way_of_passing_is_learned_from_same_task_refusals(two_ways_to_pass,
-                                                                       tmp_path):
+def test_the_users_way_of_passing_is_learned_from_the_passes(two_ways_to_pass, tmp_path):
     from intent.reasoner import Reasoner
     reasoner = Reasoner(two_ways_to_pass, profile=tmp_path / "u.json", seed=0)
     # the rule base's order: grasp holdingPart 0.95 before grasp cuttingPart 0.3 (oa.pl)
@@ -235,6 +235,23 @@ def test_the_users_way_of_passing_is_learned_from_same_task_refusals(two_ways_to
     for _ in range(15):
         answer_with(point, "r7")
     assert passes(point) == ["r90", "r7"]
+
+
+def test_the_way_learned_does_not_depend_on_which_way_was_proposed_first(two_ways_to_pass):
+    """The same answers, the handle way refused before each blade pass or not (as when the
+    blade way came first): the same ranking, by the passes' answers alone."""
+    from intent.reasoner import Reasoner
+    said_no, said_yes = Reasoner(two_ways_to_pass, seed=0), Reasoner(two_ways_to_pass, seed=0)
+    for rule in ("r90", "r7", "r90", "r90", "r7", "r90"):
+        for reasoner, refuse in ((said_no, True), (said_yes, False)):
+            ranked = reasoner.rank(KNIFE_SCENE)
+            at = [c["rule"] for c in ranked].index(rule)
+            before = [c for c in ranked[:at] if c["task"] == "pass"] if refuse else []
+            reasoner.feedback(KNIFE_SCENE, ranked[at], refused=before)
+    assert said_no.preferences.ways("knife") != said_yes.preferences.ways("knife")
+    assert {c["rule"]: c["mu"] for c in said_no.rank(KNIFE_SCENE)} == pytest.approx(
+        {c["rule"]: c["mu"] for c in said_yes.rank(KNIFE_SCENE)})
+    assert passes(said_no) == ["r90", "r7"]          # the handle way, 4 passes of 6
 
 
 def test_lint_reports_a_second_way_unless_asked_to_accept_it(two_ways_to_pass, capsys):

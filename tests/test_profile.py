@@ -429,7 +429,10 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
     and cuts between the passes; the mug; the remote. profile_v2_ways_ranks.json holds what
     that code ranked with it (one Reasoner(rule base, profile, seed=0) per scene, the
     default policy). Migrated to version 3 it keeps the group's counts, refusals included,
-    gets its ways' acceptances from its history, and ranks exactly as it did."""
+    gets its ways' acceptances from its history, and ranks exactly as it did every scene
+    whose tasks have one way each. The knife's two ways of passing are ordered by the
+    passes the history holds (all four by the blade), where that code put the handle way
+    first: it counted a same-task refusal against the group only."""
     from intent.reasoner import Reasoner
     logic = two_ways_to_pass
     path = tmp_path / "old.json"
@@ -458,20 +461,26 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
     ranks = json.load(open(os.path.join(DATA, "profile_v2_ways_ranks.json")))
     for name, scene in ranks["scenes"].items():
         reasoner = Reasoner(logic, profile=path, seed=0)
-        assert reasoner.rank(scene) == ranks["ranks"][name], name
+        ranked, before = reasoner.rank(scene), ranks["ranks"][name]
+        if name != "knife":
+            assert ranked == before, name
+            continue
+        rules = [c["rule"] for c in ranked]
+        assert sorted(rules) == sorted(c["rule"] for c in before)
+        assert [c["rule"] for c in before].index("r90") < [c["rule"] for c in before].index("r7")
+        assert rules.index("r7") < rules.index("r90")           # the blade way, as answered
     assert path.read_bytes() == raw                               # loading writes nothing
-    # the next answer writes version 3, with the new refusal kept as the way of passing
+    # the next answer writes version 3, the group's version-2 refusals kept as they were
     reasoner = Reasoner(logic, profile=path, seed=0)
     knife = ranks["scenes"]["knife"]
     ranked = reasoner.rank(knife)
     blade = [c["rule"] for c in ranked].index("r7")
-    assert "r90" in [c["rule"] for c in ranked[:blade]]      # the handle way still first
     reasoner.feedback(knife, ranked[blade], refused=ranked[:blade])
     data = json.loads(path.read_text())
     assert data["version"] == 3 and data["history"][:-1] == stored["history"]
-    handle = ("knife", "holdingPart", "grasp")
+    handle, cut = ("knife", "holdingPart", "grasp"), ("knife", "cuttingPart", "grasp")
     assert Profile.load(path).preferences.counts("knife")[handle] == (4, 4)
-    assert Profile.load(path).preferences.ways("knife")["pass"][handle] == (0, 1)
+    assert Profile.load(path).preferences.ways("knife")["pass"][cut] == (5, 0)
 
 
 def test_a_version_2_history_that_cannot_give_its_ways_is_refused_naming_the_record(tmp_path):

@@ -273,7 +273,8 @@ def _evidence(instance, objects: Mapping, marginals, policy: EvidencePolicy,
 
 
 def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float, s: float,
-                       user: UserEvidence, learned: frozenset, h: float = 1.0) -> tuple | None:
+                       user: UserEvidence, learned: frozenset, h: float = 1.0,
+                       several: frozenset = frozenset()) -> tuple | None:
     """Yielding and shared policies: detections; the learned habit at reliability ``h`` (1 − ρ
     under ``shared``, a point under ``yielding``; vacuous if none); the rule base's OT prior
     and OA marginals at reliability ρ, each ⊕ the user's answers.
@@ -303,35 +304,51 @@ def _yielding_evidence(instance, objects: Mapping, marginals, priors, rho: float
     yes = int(user.tasks.get(instance.task, 0))
     evidence.append(Evidence("afford", key, prior, prior_rho, -1, yes, 0, s))
     choice *= yielded(prior, prior_rho, yes, 0, s)[1]
-    choice = _part_actions(instance, marginals, user, rho, s, evidence, choice)
+    choice = _part_actions(instance, marginals, user, rho, s, evidence, choice, several)
     return evidence, (seen, seen), choice
 
 
 def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
-                  evidence: list, choice: float) -> float:
+                  evidence: list, choice: float, several: frozenset = frozenset()) -> float:
     """The candidate's OA marginals at reliability ``rho``, each ⊕ the user's answers about
-    it on the group, and each part–action as the way of the candidate's task (the user's
-    answers in that task alone, an IDM interval; its Pl is 1 without refusals, and it is
-    listed only then): appended to ``evidence``; returns ``choice`` times their Pl,
+    it on the group, and — when its task has ``several`` ways in the frame — each
+    part–action as the way of the task: the user's answers in that task alone, an IDM
+    interval whose refusals are the task's answers that did not use it (listed only when
+    there are some). Appended to ``evidence``; returns ``choice`` times their Pl,
     multiplied in turn."""
     actions, answers = marginals.actions, user.actions
-    way = user.ways.get(instance.task, {})
+    way = user.ways.get(instance.task, {}) if instance.task in several else {}
+    answered = int(user.tasks.get(instance.task, 0))
     for about in instance.actions:
         yes, no = answers.get(about, (0, 0))
         p = actions.get(about, 0.0)
         evidence.append(Evidence("action", about, p, rho, -1, int(yes), int(no), s))
         choice *= yielded(p, rho, yes, no, s)[1]
+        if not way:
+            continue
         yes, no = way.get(about, (0, 0))
+        # every answer in the task that did without the part-action refused it as the way,
+        # whichever candidates were proposed before (the refusals counted at the answers
+        # are the floor: a record without its sequence counts no acceptance)
+        no = max(int(no), answered - int(yes))
         if no:
             evidence.append(Evidence("way", (*about, instance.task), 0.0, 0.0, -1,
-                                     int(yes), int(no), s))
+                                     int(yes), no, s))
             choice *= yielded(0.0, 0.0, yes, no, s)[1]    # the answers alone: the IDM's Pl
     return choice
 
 
+def _several_ways(instances: Sequence, objects: Mapping) -> frozenset:
+    """The tasks with more than one applicable candidate among ``instances``: the tasks whose
+    way the user chooses in this scene."""
+    tasks = [i.task for i in instances if _detections(i, objects, 1.0) is not None]
+    return frozenset(t for t in tasks if tasks.count(t) > 1)
+
+
 def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: float,
                           user: UserEvidence, learned: frozenset, r: float,
-                          frequencies: Mapping[str, float]) -> tuple | None:
+                          frequencies: Mapping[str, float],
+                          several: frozenset = frozenset()) -> tuple | None:
     """Frequencies policy: detections; the user's frequency u_g of the task (a Bayesian source
     on the group's frame); the learned habit at reliability ``r`` (vacuous if none); the OA
     marginals at reliability ρ_c, each ⊕ the user's answers. Returns what
@@ -350,7 +367,7 @@ def _frequencies_evidence(instance, objects: Mapping, marginals, rho: float, s: 
         choice *= 1.0 - r * (1.0 - p_task)               # Pl of [r·p, 1 − r(1 − p)]
     else:
         evidence.append(Evidence("task", key, p_task, 0.0))
-    choice = _part_actions(instance, marginals, user, rho, s, evidence, choice)
+    choice = _part_actions(instance, marginals, user, rho, s, evidence, choice, several)
     return evidence, (seen, seen), choice
 
 
@@ -413,18 +430,20 @@ def fuse_all(instances: Sequence, scene, marginals, *,
         user = UserEvidence(feedbacks=int(feedback_counts.get(group, 0))) \
             if feedback_counts else NO_USER
     s = policy.acceptance_strength
+    several = _several_ways(instances, objects)
     if policy.mode == "frequencies":
         frequencies = user.frequencies
         if frequencies is None:
             frequencies = _class_frequencies(instances, tuple(scene.group), priors, marginals)
         evidence_of = partial(_frequencies_evidence, objects=objects, marginals=marginals,
                               rho=policy.current_reliability(user.current), s=s, user=user,
-                              learned=learned, r=policy.habit_share, frequencies=frequencies)
+                              learned=learned, r=policy.habit_share, frequencies=frequencies,
+                              several=several)
     else:
         evidence_of = partial(_yielding_evidence, objects=objects, marginals=marginals,
                               priors=priors, rho=policy.rule_base_reliability(user.feedbacks),
                               s=s, user=user, learned=learned,
-                              h=policy.habit_trust(user.feedbacks))
+                              h=policy.habit_trust(user.feedbacks), several=several)
     applicable = []
     for inst in instances:
         made = evidence_of(inst)

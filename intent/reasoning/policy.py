@@ -20,9 +20,10 @@ focus group g with n feedbacks the rule base is a source of reliability
 and its OT class prior p of the task and OA marginal p of each part–action are discounted by
 ρ, then combined (Dempster's rule on {x, ¬x}) with what the user said about that
 proposition: k acceptances and j refusals as the imprecise Dirichlet model's interval
-[k/(N+s), 1 − j/(N+s)] (s = ``acceptance_strength``). Each part–action is also, as the way
-of the candidate's task, a proposition whose only evidence is the user's answers in that
-task, the same interval of its k_T and j_T (its Pl 1 without refusals). The learned habit
+[k/(N+s), 1 − j/(N+s)] (s = ``acceptance_strength``). Where the candidate's task has several
+ways in the scene, each part–action is also, as the way of that task, a proposition whose
+only evidence is the user's answers in the task: the same interval, k_T of the task's N_T
+acceptances having used it and j_T = N_T − k_T not (its Pl 1 if every one did). The learned habit
 of the task is a point [p, p] (vacuous [0, 1] while nothing is learned for the group). The
 candidates of the group are then one frame Θ_g: by Dempster's rule the combination's
 contour is the product of the sources' contours, so candidate c gets the plausibility

@@ -291,24 +291,40 @@ def fusion_figure(data: dict, out: Path) -> list[Path]:
 
 
 def ways_figure(data: dict, out: Path) -> list[Path]:
-    """The interactions of each answer for a task with several ways, one panel per (group,
-    task, the user's way), a line per evidence policy; none for a rule base without ways."""
+    """For a task with several ways, one column per (group, task, the user's way), a line per
+    evidence policy: the interactions of each of the task's answers (top) and the running
+    mean of every answer, the other tasks' too (bottom); none for a rule base without ways."""
     panels: dict[tuple, dict] = {}
     for row in data["rows"]:
         panels.setdefault((row["group"], row["task"], row["way"]), {})[row["policy"]] = row
     if not panels:
         return []
     plt = _pyplot()
-    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6), squeeze=False)
-    for ax, ((group, task, way), rows) in zip(axes[0], panels.items()):
+    fig, axes = plt.subplots(2, len(panels), figsize=(5 * len(panels), 6.4), squeeze=False)
+    for k, ((group, task, way), rows) in enumerate(panels.items()):
+        top, bottom = axes[0][k], axes[1][k]
         for policy, row in rows.items():
             counts = row["interactions"]
-            ax.plot(range(1, len(counts) + 1), counts, marker="o", ms=3, label=policy)
-        ax.set_title(f"{task}({group}) the user's way: {way}", fontsize=9)
-        ax.set_xlabel(f"answer for {task} ({data['between']} other between)")
-        ax.set_ylabel("interactions")
-        ax.legend(fontsize=7)
+            top.plot(range(1, len(counts) + 1), counts, marker="o", ms=3, label=policy)
+            every = _in_answer_order(counts, row.get("between", []), data["between"])
+            running = [sum(every[:n]) / n for n in range(1, len(every) + 1)]
+            bottom.plot(range(1, len(every) + 1), running, label=policy)
+        top.set_title(f"{task}({group}) the user's way: {way}", fontsize=9)
+        top.set_xlabel(f"answer for {task} ({data['between']} other between)")
+        top.set_ylabel("interactions")
+        top.legend(fontsize=7)
+        bottom.set_xlabel("answer (every task)")
+        bottom.set_ylabel("mean interactions so far")
     return [_save(fig, out / "fig17_ways.png")]
+
+
+def _in_answer_order(task_counts: list, between_counts: list, between: int) -> list:
+    """The ways experiment's interactions in the order answered: each of the task's answers,
+    then the ``between`` answers for the other tasks after it."""
+    every = []
+    for k, count in enumerate(task_counts):
+        every += [count, *between_counts[k * between:(k + 1) * between]]
+    return every
 
 
 DRAWERS = {"habits": habits_figures, "timesteps": timesteps_figure, "lr": lr_figure,

@@ -13,16 +13,19 @@ of the task's answers and else by one of the task's other ways, drawn evenly:
   (so that, as in life, the other tasks' yes answers name the same parts: the cuts between
   the passes grasp the knife's handle);
 * every answer is one round of the confirmation loop (SPEC §6.2): the user refuses each
-  proposal until the one they want, then accepts it; the refused candidates of the same task
-  teach the way (:mod:`intent.preferences`);
+  proposal until the one they want, then accepts it; the task's answers teach the way
+  (:mod:`intent.preferences`, ``docs/ds.md``);
 * the same draws for every policy and every consistency (the other tasks from
   ``random.Random(seed)``, the ways from a generator of their own), each run on a fresh
   Reasoner with no profile, seeded by ``seed`` for its tie-breaking.
 
-Reported per (group, task, way, policy): the interactions of each of the task's answers, their
-mean, how many of the answers wanted the user's way, and ``lead_after`` — the number of the
-task's answers after which the user's way is proposed before every other way of the task and
-stays so (0: it led from the start; None: not within the run).
+Reported per (group, task, way, policy): the interactions of each of the task's answers and
+their mean; the interactions of each of the other tasks' answers, and the mean of every
+answer (``mean_every``: what the user lives — a way kept on top of the group costs the
+other tasks' answers); how many of the task's answers wanted the user's way; and
+``lead_after`` — the number of the task's answers after which the user's way is proposed
+before every other way of the task and stays so (0: it led from the start; None: not within
+the run).
 """
 from __future__ import annotations
 
@@ -78,7 +81,7 @@ def run_way(logic, group: Sequence[str], task: str, way: str, policy: str, *, se
     draws = random.Random(seed)
     way_draws = random.Random(f"{seed}:ways")
     leads = [_first_way(reasoner, scene, task) == way]      # before any answer
-    counts, wanted_way = [], 0
+    counts, between_counts, wanted_way = [], [], 0
     for _ in range(answers):
         wanted = way
         if other_ways and way_draws.random() >= consistency:
@@ -88,10 +91,12 @@ def run_way(logic, group: Sequence[str], task: str, way: str, policy: str, *, se
                              lambda c, w=wanted: c["task"] == task and c["rule"] == w))
         for _ in range(between if others else 0):
             other = draws.choices(list(others), weights=list(others.values()))[0]
-            answer(reasoner, scene, lambda c, t=other: c["task"] == t)
+            between_counts.append(answer(reasoner, scene, lambda c, t=other: c["task"] == t))
         leads.append(_first_way(reasoner, scene, task) == way)
     return {"group": format_group(tuple(group)), "task": task, "way": way, "policy": policy,
             "interactions": counts, "mean": sum(counts) / len(counts),
+            "between": between_counts,
+            "mean_every": (sum(counts) + sum(between_counts)) / (len(counts) + len(between_counts)),
             "wanted_way": wanted_way, "lead_after": lead_after(leads)}
 
 
@@ -145,12 +150,12 @@ def table(result: dict) -> str:
     if not result["rows"]:
         return "\n".join(lines + [NO_WAYS, ""])
     lines += ["| group | task | the user's way | policy | wanted | leads after | "
-              "mean interactions |", "|---|---|---|---|---|---|---|"]
+              "mean interactions (the task) | (every answer) |", "|---|---|---|---|---|---|---|---|"]
     for r in result["rows"]:
         lead = "never" if r["lead_after"] is None else f"{r['lead_after']} answers"
         lines.append(f"| {r['group']} | {r['task']} | {r['way']} | {r['policy']} | "
                      f"{r['wanted_way']} of {len(r['interactions'])} | {lead} | "
-                     f"{r['mean']:.2f} |")
+                     f"{r['mean']:.2f} | {r['mean_every']:.2f} |")
     return "\n".join(lines + [""])
 
 
