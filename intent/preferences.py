@@ -25,6 +25,11 @@ part or action name: it counts whatever the accepted candidates name.
 
 A group's refusals in a file of profile version 2 (which kept them per group, not per
 task) stay the group's: :meth:`from_dict` with ``version=2`` reads them so.
+
+Beside the counts, the number of each task's answers that named their sequence (the N_T of
+its ways: an answer given as a task name, where the task had several ways, says nothing
+about the way) is kept in memory and not written: a profile's history holds it, and
+:meth:`count_answers` recounts it from there.
 """
 from __future__ import annotations
 
@@ -67,6 +72,8 @@ class ActionPreferences:
         self._counts: dict[Group, dict[Atom, list[int]]] = {}
         # group -> task -> atom -> [accepted, refused]: the ways of each task
         self._ways: dict[Group, dict[str, dict[Atom, list[int]]]] = {}
+        # group -> task -> the accepted answers counted in its ways (module docstring)
+        self._answers: dict[Group, dict[str, int]] = {}
 
     def update(self, group, task: str, accepted: Iterable,
                refused: Iterable[Iterable] = ()) -> None:
@@ -96,6 +103,8 @@ class ActionPreferences:
             way.setdefault(atom, [0, 0])[0] += 1
         for atom in no:
             way.setdefault(atom, [0, 0])[1] += 1
+        answers = self._answers.setdefault(group, {})
+        answers[task] = answers.get(task, 0) + 1
 
     def counts(self, group) -> dict[Atom, tuple[int, int]]:
         """``{(object, part, action): (accepted, refused)}`` of ``group`` ({} if none)."""
@@ -107,32 +116,43 @@ class ActionPreferences:
         return {task: {a: (c[0], c[1]) for a, c in atoms.items()}
                 for task, atoms in self._ways.get(as_group(group), {}).items()}
 
+    def answers(self, group) -> dict[str, int]:
+        """``{task: accepted answers}`` of ``group`` that named their sequence: each task's
+        N_T, of which its ways' acceptances are part ({} if none)."""
+        return dict(self._answers.get(as_group(group), {}))
+
     def groups(self) -> tuple[Group, ...]:
         """The groups with counts, in the order first seen."""
         return tuple(dict.fromkeys((*self._counts, *self._ways)))
 
     def count_ways(self, history: Iterable[Mapping]) -> "ActionPreferences":
         """Add the ways' acceptances of ``history``'s records (``group``, ``task`` and the
-        accepted sequence's ``actions``; records without them count nothing): how a
-        version-2 profile, which kept no ways, gets them. Returns ``self``; IntentError
-        naming the record (``history[i].actions``) for a part–action of another group."""
-        for i, record in enumerate(history):
-            if record.get("actions"):
-                group = as_group(record["group"])
-                atoms = list(dict.fromkeys(map(as_atom, record["actions"])))
-                foreign = _outside(group, atoms)
-                if foreign:
-                    raise IntentError(f"history[{i}].actions: {foreign} is not of group "
-                                      f"{group_key(group)}")
-                way = self._ways.setdefault(group, {}).setdefault(record["task"], {})
-                for atom in atoms:
-                    way.setdefault(atom, [0, 0])[0] += 1
+        accepted sequence's ``actions``; records without them count nothing), and their
+        answers: how a version-2 profile, which kept no ways, gets them. Returns ``self``;
+        IntentError naming the record (``history[i].actions``) for a part–action of
+        another group."""
+        for group, task, atoms in _sequences(history):
+            way = self._ways.setdefault(group, {}).setdefault(task, {})
+            for atom in atoms:
+                way.setdefault(atom, [0, 0])[0] += 1
+        return self.count_answers(history)
+
+    def count_answers(self, history: Iterable[Mapping]) -> "ActionPreferences":
+        """Set each task's answers (:meth:`answers`) to those of ``history``'s records that
+        name their sequence: how a loaded profile gets them. Returns ``self``."""
+        self._answers = {}
+        for group, task, _ in _sequences(history):
+            answers = self._answers.setdefault(group, {})
+            answers[task] = answers.get(task, 0) + 1
         return self
 
     def copy(self) -> "ActionPreferences":
-        return ActionPreferences.from_dict(self.to_dict())
+        copy = ActionPreferences.from_dict(self.to_dict())
+        copy._answers = {g: dict(tasks) for g, tasks in self._answers.items()}
+        return copy
 
     def __eq__(self, other) -> bool:
+        # what a file holds: the answers are its history's (module docstring)
         return isinstance(other, ActionPreferences) and self.to_dict() == other.to_dict()
 
     # --- serialisation ------------------------------------------------------------------
@@ -193,6 +213,20 @@ class ActionPreferences:
             if ways:
                 prefs._ways[group] = ways
         return prefs
+
+
+def _sequences(history: Iterable[Mapping]):
+    """``(group, task, atoms)`` of each record of ``history`` that names its accepted
+    sequence; IntentError naming the record for a part–action of another group."""
+    for i, record in enumerate(history):
+        if record.get("actions"):
+            group = as_group(record["group"])
+            atoms = list(dict.fromkeys(map(as_atom, record["actions"])))
+            foreign = _outside(group, atoms)
+            if foreign:
+                raise IntentError(f"history[{i}].actions: {foreign} is not of group "
+                                  f"{group_key(group)}")
+            yield group, record["task"], atoms
 
 
 def _outside(group: Group, atoms) -> str:

@@ -319,7 +319,7 @@ def _preferences(data: dict) -> ActionPreferences:
     if version == 2:
         return ActionPreferences.from_dict(data["preferences"], version=2).count_ways(
             data["history"])
-    return ActionPreferences.from_dict(data["preferences"])
+    return ActionPreferences.from_dict(data["preferences"]).count_answers(data["history"])
 
 
 def _parse(path: Path, raw: bytes) -> tuple[Learner, list[dict], int, ActionPreferences]:

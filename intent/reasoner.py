@@ -209,7 +209,8 @@ class Reasoner:
                                             self.learner.acceptances(group),
                                             self.preferences.counts(group),
                                             frequencies, model.current(group),
-                                            ways=self.preferences.ways(group))
+                                            ways=self.preferences.ways(group),
+                                            way_answers=self.preferences.answers(group))
 
     # -- ranking --------------------------------------------------------------------------
 

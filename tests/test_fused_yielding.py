@@ -232,15 +232,19 @@ def test_a_ways_answers_order_the_ways_of_that_task_alone(mode):
     instances = ALL + [PASS_BY_HANDLE]
     hold, blade = ("knife", "holdingPart", "grasp"), ("knife", "cuttingPart", "grasp")
     group = {hold: (5, 0), blade: (3, 0)}
-    tasks = {"grasp": 4, "pass": 4}          # pass by the handle once, by the blade 3 times
 
-    def by_rule(user, frame=instances):
+    def user(ways=None, tasks=None, named=None):
+        # pass by the handle once, by the blade 3 times, every answer naming its sequence
+        return UserEvidence(8, tasks or {"grasp": 4, "pass": 4}, group, ways=ways or {},
+                            way_answers=named or {"grasp": 4, "pass": 4})
+
+    def by_rule(evidence, frame=instances):
         return {c.instance.rule: c.share for c in fuse_all(frame, KNIFE, PRIORS, policy=policy,
-                                                           priors=PRIORS, user=user)}
+                                                           priors=PRIORS, user=evidence)}
 
-    before = by_rule(UserEvidence(8, tasks, group))
+    before = by_rule(user())
     ways = {"pass": {hold: (1, 0), blade: (3, 0)}, "grasp": {hold: (4, 0)}}
-    after = by_rule(UserEvidence(8, tasks, group, ways=ways))
+    after = by_rule(user(ways))
     contour = dict(before)
     contour["r90"] *= 1 - 3 / (4 + s)
     contour[PASS.rule] *= 1 - 1 / (4 + s)
@@ -248,28 +252,31 @@ def test_a_ways_answers_order_the_ways_of_that_task_alone(mode):
     # the same whichever way was proposed first: the refusals counted at the answers
     # (the handle refused before each blade pass) add nothing to the answers that did without
     refused = {"pass": {hold: (1, 3), blade: (3, 0)}, "grasp": {hold: (4, 0)}}
-    assert by_rule(UserEvidence(8, tasks, group, ways=refused)) == pytest.approx(after)
+    assert by_rule(user(refused)) == pytest.approx(after)
     # ... but are its floor: refusals the task's answers do not explain still count
-    floor = {"pass": {hold: (1, 5), blade: (3, 0)}}
     contour = dict(before)
     contour["r90"] *= 1 - 5 / (6 + s)
     contour[PASS.rule] *= 1 - 1 / (4 + s)
-    assert by_rule(UserEvidence(8, tasks, group, ways=floor)) == pytest.approx(
+    assert by_rule(user({"pass": {hold: (1, 5), blade: (3, 0)}})) == pytest.approx(
         normalised(contour))
+    # a yes given as a task name (a fifth pass, its way unknown) refuses no way: N_T is the
+    # answers that named their sequence, not the task's acceptances
+    five = {"grasp": 4, "pass": 5}
+    contour = by_rule(user(tasks=five))
+    contour["r90"] *= 1 - 3 / (4 + s)
+    contour[PASS.rule] *= 1 - 1 / (4 + s)
+    assert by_rule(user(ways, tasks=five)) == pytest.approx(normalised(contour))
     # a task with one way in the frame has no way to choose: its answers change nothing
-    assert by_rule(UserEvidence(8, tasks, group, ways=ways), ALL) == by_rule(
-        UserEvidence(8, tasks, group), ALL)
+    assert by_rule(user(ways), ALL) == by_rule(user(), ALL)
     handle = [c for c in fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS,
-                                  user=UserEvidence(8, tasks, group, ways=ways))
-              if c.instance.rule == "r90"][0]
+                                  user=user(ways)) if c.instance.rule == "r90"][0]
     way = [e for e in handle.evidence if e.kind == "way"][0]
     assert (way.label, way.interval.bel, way.interval.pl) == \
         ("pass by grasp(knife, holdingPart)", 1 / (4 + s), pytest.approx(1 - 3 / (4 + s)))
     assert "the user's answers for pass: 1 yes, 3 no" in "\n".join(handle.explain())
     # a way the task's answers always used lists no evidence
-    always = {"pass": {hold: (4, 0)}}
     fused = fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS,
-                     user=UserEvidence(8, tasks, group, ways=always))
+                     user=user({"pass": {hold: (4, 0)}}))
     assert not any(e.kind == "way" and e.about[:3] == hold for c in fused for e in c.evidence)
 
 

@@ -56,6 +56,11 @@ def test_round_trip_through_json():
     assert again == prefs and again.counts("bottle+mug") == prefs.counts(("bottle", "mug"))
     assert again.ways("bottle+mug") == prefs.ways(("bottle", "mug"))
     assert again.copy() == prefs and again.copy() is not again
+    # the answers each task's ways were counted from are not written: a profile's history
+    # holds them (count_answers); a copy keeps them
+    assert prefs.answers("bottle+mug") == {"pourOut": 1} and prefs.copy().answers(
+        ("bottle", "mug")) == {"pourOut": 1}
+    assert again.answers("bottle+mug") == {}
     # a way's entry names its task; the group's entries come first
     assert json.loads(text)["bottle+mug"][-1] == {
         "task": "pourOut", "object": "bottle", "part": "containingPart", "action": "grasp",
@@ -72,6 +77,8 @@ def test_a_version_2_entry_list_is_the_groups_counts_and_has_no_ways():
                {"group": "knife", "task": "use", "actions": [list(HOLD), list(CUT)]}]
     assert old.count_ways(history).ways("knife") == {"use": {HOLD: (2, 0), CUT: (2, 0)}}
     assert old.counts("knife") == {HOLD: (3, 2)}                 # the group's as they were
+    assert old.answers("knife") == {"use": 2}                     # the pass named no way
+    assert old.count_answers(history[:1]).answers("knife") == {"use": 1}   # recounted
     with pytest.raises(IntentError, match=r"knife\[0\]\.task: not a field of a version-2"):
         ActionPreferences.from_dict({"knife": [{"task": "use", **entries["knife"][0]}]},
                                     version=2)
@@ -252,6 +259,16 @@ def test_the_way_learned_does_not_depend_on_which_way_was_proposed_first(two_way
     assert {c["rule"]: c["mu"] for c in said_no.rank(KNIFE_SCENE)} == pytest.approx(
         {c["rule"]: c["mu"] for c in said_yes.rank(KNIFE_SCENE)})
     assert passes(said_no) == ["r90", "r7"]          # the handle way, 4 passes of 6
+
+    def blade_way(reasoner):
+        blade = next(c for c in reasoner.rank_fused(KNIFE_SCENE) if c.instance.rule == "r7")
+        return [(e.accepted, e.refused) for e in blade.evidence if e.kind == "way"]
+
+    # a yes naming the task only says nothing about the way: no way is refused by it
+    assert blade_way(said_yes) == [(2, 4)]
+    said_yes.feedback(KNIFE_SCENE, "pass")
+    assert said_yes.learner.acceptances(("knife",))["pass"] == 7
+    assert blade_way(said_yes) == [(2, 4)]
 
 
 def test_lint_reports_a_second_way_unless_asked_to_accept_it(two_ways_to_pass, capsys):

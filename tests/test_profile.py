@@ -341,6 +341,9 @@ def test_a_record_with_its_sequence_learns_the_action_preferences(tmp_path):
     assert again.preferences == profile.preferences
     assert again.preferences.counts("knife")[use[0]] == (2, 0)
     assert again.learner.acceptances("knife") == {"use": 1, "grasp": 1, "pass": 1}
+    # the answers that named their sequence (the ways' N_T), recounted from the history
+    assert profile.preferences.answers("knife") == {"use": 1, "grasp": 1}
+    assert again.preferences.answers("knife") == {"use": 1, "grasp": 1}
 
 
 def test_a_failed_record_rolls_the_preferences_back(tmp_path):
@@ -352,6 +355,7 @@ def test_a_failed_record_rolls_the_preferences_back(tmp_path):
     with pytest.raises(IntentError, match="part-action must be"):
         profile.record("knife", PRIORS, "use", actions=[("knife", "holdingPart")])
     assert profile.preferences.to_dict() == before
+    assert profile.preferences.answers("knife") == {"use": 1}
 
 
 def test_a_version_1_profile_loads_untouched_and_ranks_exactly_as_before(tmp_path):

@@ -318,7 +318,7 @@ def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
     multiplied in turn."""
     actions, answers = marginals.actions, user.actions
     way = user.ways.get(instance.task, {}) if instance.task in several else {}
-    answered = int(user.tasks.get(instance.task, 0))
+    answered = int(user.way_answers.get(instance.task, 0))
     for about in instance.actions:
         yes, no = answers.get(about, (0, 0))
         p = actions.get(about, 0.0)
@@ -329,7 +329,7 @@ def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
         yes, no = way.get(about, (0, 0))
         # every answer in the task that did without the part-action refused it as the way,
         # whichever candidates were proposed before (the refusals counted at the answers
-        # are the floor: a record without its sequence counts no acceptance)
+        # are the floor)
         no = max(int(no), answered - int(yes))
         if no:
             evidence.append(Evidence("way", (*about, instance.task), 0.0, 0.0, -1,

@@ -87,7 +87,9 @@ class UserEvidence:
     For the frequencies policy: ``frequencies`` u_g {task: p} and ``current`` n̄_g
     (:class:`intent.frequencies.UserFrequencies`); None: the normalised class priors, n̄ = 0.
     ``ways``: the answers about each part–action as the way of each task, {task: {(object,
-    part, action): (accepted, refused)}} (:meth:`intent.preferences.ActionPreferences.ways`).
+    part, action): (accepted, refused)}} (:meth:`intent.preferences.ActionPreferences.ways`),
+    and ``way_answers`` {task: N_T}, the task's accepted answers that named their sequence
+    (:meth:`~intent.preferences.ActionPreferences.answers`).
     """
 
     feedbacks: int = 0
@@ -96,6 +98,7 @@ class UserEvidence:
     frequencies: Mapping[str, float] | None = None
     current: float = 0.0
     ways: Mapping[str, Mapping[tuple, tuple]] = field(default_factory=dict)
+    way_answers: Mapping[str, int] = field(default_factory=dict)
 
 
 NO_USER = UserEvidence()
