@@ -341,6 +341,9 @@ def _part_actions(instance, marginals, user: UserEvidence, rho: float, s: float,
 def _several_ways(instances: Sequence, objects: Mapping) -> frozenset:
     """The tasks with more than one applicable candidate among ``instances``: the tasks whose
     way the user chooses in this scene."""
+    tasks = [i.task for i in instances]
+    if len(set(tasks)) == len(tasks):          # one rule per task: nothing to check
+        return frozenset()
     tasks = [i.task for i in instances if _detections(i, objects, 1.0) is not None]
     return frozenset(t for t in tasks if tasks.count(t) > 1)
 
