@@ -23,8 +23,9 @@ are no refusals, and every way has only acceptances. Only counts are kept (JSON-
 (:mod:`intent.reasoning.policy`). Like the habit learners, this module knows no object,
 part or action name: it counts whatever the accepted candidates name.
 
-A group's refusals in a file of profile version 2 (which kept them per group, not per
-task) stay the group's: :meth:`from_dict` with ``version=2`` reads them so.
+A file of profile version 2 kept its refusals per group, not per task: :meth:`from_dict`
+with ``version=2`` reads them so, and :meth:`count_ways` gives it its ways from its history
+and leaves the group only the refusals the history does not explain.
 
 Beside the counts, the number of each task's answers that named their sequence (the N_T of
 its ways: an answer given as a task name, where the task had several ways, says nothing
@@ -126,16 +127,27 @@ class ActionPreferences:
         return tuple(dict.fromkeys((*self._counts, *self._ways)))
 
     def count_ways(self, history: Iterable[Mapping]) -> "ActionPreferences":
-        """Add the ways' acceptances of ``history``'s records (``group``, ``task`` and the
-        accepted sequence's ``actions``; records without them count nothing), and their
-        answers: how a version-2 profile, which kept no ways, gets them. Returns ``self``;
-        IntentError naming the record (``history[i].actions``) for a part–action of
-        another group."""
+        """How a version-2 profile, which kept no ways, gets them: add the ways' acceptances
+        of ``history``'s records (``group``, ``task`` and the accepted sequence's
+        ``actions``; records without them count nothing) and their answers; and take from
+        the group's refusals those the history explains. Version 2 counted a refusal of a
+        part-action only at an answer of the same task that did without it, and the ranking
+        counts each such answer as a refusal of the way (``docs/ds.md``), so the group keeps
+        only the refusals beyond the answers that did without it (none, for a file its
+        history wrote). Returns ``self``; IntentError naming the record
+        (``history[i].actions``) for a part–action of another group."""
         for group, task, atoms in _sequences(history):
             way = self._ways.setdefault(group, {}).setdefault(task, {})
             for atom in atoms:
                 way.setdefault(atom, [0, 0])[0] += 1
-        return self.count_answers(history)
+        self.count_answers(history)
+        for group, counts in self._counts.items():
+            answers, ways = self._answers.get(group, {}), self._ways.get(group, {})
+            for atom, count in counts.items():
+                without = sum(n - ways.get(task, {}).get(atom, [0, 0])[0]
+                              for task, n in answers.items())
+                count[1] = max(0, count[1] - without)
+        return self
 
     def count_answers(self, history: Iterable[Mapping]) -> "ActionPreferences":
         """Set each task's answers (:meth:`answers`) to those of ``history``'s records that

@@ -16,14 +16,16 @@ record per time-step::
 
 A record's ``actions`` are the part–actions of the accepted sequence (absent when the yes
 named a task only); a preference entry with a ``task`` counts a way of that task. Older
-files are read and migrated (:func:`migrate`) so that they rank exactly as they did, and
-the next save writes version 3:
+files are read and migrated (:func:`migrate`), and the next save writes version 3:
 
 * **version 1** (no ``preferences``, no ``actions``): learner and history as they are,
-  preferences empty;
-* **version 2** (preferences per group only): learner, history and the group's counts as
-  they are (their refusals stay the group's), each task's ways counted from the history's
-  accepted sequences, with no refusals.
+  preferences empty; it ranks exactly as it did;
+* **version 2** (preferences per group only): learner, history and the group's
+  acceptances as they are, each task's ways counted from the history's accepted sequences,
+  and the group's refusals less those the history explains (version 2 counted one only at
+  an answer of the same task that did without the part-action, which the ranking counts as
+  a refusal of the way: :meth:`ActionPreferences.count_ways`). It ranks exactly as it did
+  every scene whose tasks have one way each (every scene, on the stock rule base).
 
 Guarantees:
 
@@ -301,10 +303,10 @@ def _read(path: Path) -> bytes:
 
 
 def migrate(data: dict) -> dict:
-    """An older profile's content as version 3, ranking exactly as it did (module docstring):
-    version 1 gets empty preferences; version 2 keeps its per-group entries and gets its
-    ways' acceptances from its history. Expects the fields :func:`_parse` checks; a
-    version-3 content is returned unchanged."""
+    """An older profile's content as version 3 (module docstring): version 1 gets empty
+    preferences; version 2 keeps its per-group acceptances and gets its ways from its
+    history. Expects the fields :func:`_parse` checks; a version-3 content is returned
+    unchanged."""
     if data.get("version") not in (1, 2):
         return data
     return {**data, "version": VERSION, "preferences": _preferences(data).to_dict()}

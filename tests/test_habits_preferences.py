@@ -79,6 +79,14 @@ def test_a_version_2_entry_list_is_the_groups_counts_and_has_no_ways():
     assert old.counts("knife") == {HOLD: (3, 2)}                 # the group's as they were
     assert old.answers("knife") == {"use": 2}                     # the pass named no way
     assert old.count_answers(history[:1]).answers("knife") == {"use": 1}   # recounted
+    # a refusal the history explains (an answer that named a sequence without the
+    # part-action: the ranking counts it as the way's) leaves the group's counts
+    passes = [{"group": "knife", "task": "pass", "actions": [list(BLADE)]}] * 3
+    again = ActionPreferences.from_dict(entries, version=2).count_ways(history + passes)
+    assert again.counts("knife") == {HOLD: (3, 0)}
+    assert again.ways("knife")["pass"] == {BLADE: (3, 0)}
+    one = ActionPreferences.from_dict(entries, version=2).count_ways(history + passes[:1])
+    assert one.counts("knife") == {HOLD: (3, 1)}                 # one of the two explained
     with pytest.raises(IntentError, match=r"knife\[0\]\.task: not a field of a version-2"):
         ActionPreferences.from_dict({"knife": [{"task": "use", **entries["knife"][0]}]},
                                     version=2)

@@ -432,11 +432,13 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
     13 answers — the knife passed by the blade, the handle way refused while it came first,
     and cuts between the passes; the mug; the remote. profile_v2_ways_ranks.json holds what
     that code ranked with it (one Reasoner(rule base, profile, seed=0) per scene, the
-    default policy). Migrated to version 3 it keeps the group's counts, refusals included,
-    gets its ways' acceptances from its history, and ranks exactly as it did every scene
-    whose tasks have one way each. The knife's two ways of passing are ordered by the
-    passes the history holds (all four by the blade), where that code put the handle way
-    first: it counted a same-task refusal against the group only."""
+    default policy). Migrated to version 3 it keeps the group's acceptances, gets its ways'
+    acceptances from its history, and ranks exactly as it did every scene whose tasks have
+    one way each. Its refusals (the handle grasp's 4, one at each blade pass) were counted
+    against the group, the cuts' handle grasp too; each is at a pass the history holds, which
+    the ranking counts as a refusal of the handle way of passing, so the group keeps none of
+    them, and the knife's two ways of passing are ordered by the passes (all four by the
+    blade), where that code put the handle way first."""
     from intent.reasoner import Reasoner
     logic = two_ways_to_pass
     path = tmp_path / "old.json"
@@ -449,10 +451,17 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
     profile = Profile.load(path)
     assert profile.learner.to_dict() == stored["learner"]
     assert list(profile.history) == stored["history"]
-    for group, entries in stored["preferences"].items():     # the group's, as they were
+    for group, entries in stored["preferences"].items():
+        # the acceptances as they were; of the refusals, those beyond the group's answers
+        # that named a sequence without the part-action
+        named = [r for r in stored["history"] if r["group"] == group and "actions" in r]
         assert profile.preferences.counts(group) == {
-            (e["object"], e["part"], e["action"]): (e["accepted"], e["refused"])
+            (e["object"], e["part"], e["action"]): (
+                e["accepted"],
+                max(0, e["refused"] - sum([e["object"], e["part"], e["action"]]
+                                          not in r["actions"] for r in named)))
             for e in entries}
+    assert profile.preferences.counts("knife")[("knife", "holdingPart", "grasp")] == (4, 0)
     # each way's acceptances are its task's accepted sequences in the history
     for group in stored["preferences"]:
         expected = {}
@@ -474,7 +483,7 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
         assert [c["rule"] for c in before].index("r90") < [c["rule"] for c in before].index("r7")
         assert rules.index("r7") < rules.index("r90")           # the blade way, as answered
     assert path.read_bytes() == raw                               # loading writes nothing
-    # the next answer writes version 3, the group's version-2 refusals kept as they were
+    # the next answer writes version 3, with the group's counts as migrated
     reasoner = Reasoner(logic, profile=path, seed=0)
     knife = ranks["scenes"]["knife"]
     ranked = reasoner.rank(knife)
@@ -483,7 +492,7 @@ def test_a_version_2_profile_of_todays_code_before_ways_loads_and_ranks_as_befor
     data = json.loads(path.read_text())
     assert data["version"] == 3 and data["history"][:-1] == stored["history"]
     handle, cut = ("knife", "holdingPart", "grasp"), ("knife", "cuttingPart", "grasp")
-    assert Profile.load(path).preferences.counts("knife")[handle] == (4, 4)
+    assert Profile.load(path).preferences.counts("knife")[handle] == (4, 0)
     assert Profile.load(path).preferences.ways("knife")["pass"][cut] == (5, 0)
 
 
