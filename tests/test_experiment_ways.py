@@ -36,9 +36,9 @@ def test_each_policy_on_each_way_of_passing_the_knife(two_ways, tmp_path, capsys
     for r in result["rows"]:
         assert len(r["interactions"]) == 5 and min(r["interactions"]) >= 1
         assert r["mean"] == pytest.approx(sum(r["interactions"]) / 5)
-        assert len(r["between"]) == 5 and min(r["between"]) >= 1     # one other after each
-        assert r["mean_every"] == pytest.approx((sum(r["interactions"]) + sum(r["between"]))
-                                                / 10)
+        between = r["between_interactions"]               # one other task after each
+        assert len(between) == 5 and min(between) >= 1
+        assert r["mean_every"] == pytest.approx((sum(r["interactions"]) + sum(between)) / 10)
     # the handle way is the rule base's first (OA 0.95 against 0.3): it leads from the start
     assert all(rows["r90", p]["lead_after"] == 0 for p in policies)
     # the blade way: never under the paper's fusion, after 2 answers under the default

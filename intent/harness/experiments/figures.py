@@ -306,7 +306,8 @@ def ways_figure(data: dict, out: Path) -> list[Path]:
         for policy, row in rows.items():
             counts = row["interactions"]
             top.plot(range(1, len(counts) + 1), counts, marker="o", ms=3, label=policy)
-            every = _in_answer_order(counts, row.get("between", []), data["between"])
+            every = _in_answer_order(counts, row["between_interactions"],
+                                     data["between"])
             running = [sum(every[:n]) / n for n in range(1, len(every) + 1)]
             bottom.plot(range(1, len(every) + 1), running, label=policy)
         top.set_title(f"{task}({group}) the user's way: {way}", fontsize=9)

@@ -20,9 +20,10 @@ of the task's answers and else by one of the task's other ways, drawn evenly:
   Reasoner with no profile, seeded by ``seed`` for its tie-breaking.
 
 Reported per (group, task, way, policy): the interactions of each of the task's answers and
-their mean; the interactions of each of the other tasks' answers, and the mean of every
-answer (``mean_every``: what the user lives — a way kept on top of the group costs the
-other tasks' answers); how many of the task's answers wanted the user's way; and
+their mean; the interactions of each of the other tasks' answers (``between_interactions``,
+in the order answered), and the mean of every answer (``mean_every``: what the user lives —
+a way kept on top of the group costs the other tasks' answers); how many of the task's
+answers wanted the user's way; and
 ``lead_after`` — the number of the task's answers after which the user's way is proposed
 before every other way of the task and stays so (0: it led from the start; None: not within
 the run).
@@ -95,8 +96,9 @@ def run_way(logic, group: Sequence[str], task: str, way: str, policy: str, *, se
         leads.append(_first_way(reasoner, scene, task) == way)
     return {"group": format_group(tuple(group)), "task": task, "way": way, "policy": policy,
             "interactions": counts, "mean": sum(counts) / len(counts),
-            "between": between_counts,
-            "mean_every": (sum(counts) + sum(between_counts)) / (len(counts) + len(between_counts)),
+            "between_interactions": between_counts,
+            "mean_every": (sum(counts) + sum(between_counts))
+            / (len(counts) + len(between_counts)),
             "wanted_way": wanted_way, "lead_after": lead_after(leads)}
 
 
@@ -150,7 +152,8 @@ def table(result: dict) -> str:
     if not result["rows"]:
         return "\n".join(lines + [NO_WAYS, ""])
     lines += ["| group | task | the user's way | policy | wanted | leads after | "
-              "mean interactions (the task) | (every answer) |", "|---|---|---|---|---|---|---|---|"]
+              "mean interactions (the task) | (every answer) |",
+              "|---|---|---|---|---|---|---|---|"]
     for r in result["rows"]:
         lead = "never" if r["lead_after"] is None else f"{r['lead_after']} answers"
         lines.append(f"| {r['group']} | {r['task']} | {r['way']} | {r['policy']} | "
