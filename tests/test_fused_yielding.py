@@ -273,7 +273,8 @@ def test_a_ways_answers_order_the_ways_of_that_task_alone(mode):
     way = [e for e in handle.evidence if e.kind == "way"][0]
     assert (way.label, way.interval.bel, way.interval.pl) == \
         ("pass by grasp(knife, holdingPart)", 1 / (4 + s), pytest.approx(1 - 3 / (4 + s)))
-    assert "the user's answers for pass: 1 yes, 3 no" in "\n".join(handle.explain())
+    assert "the user's 4 answers for pass: 1 took it, 3 did without" in "\n".join(
+        handle.explain())
     # a way the task's answers always used lists no evidence
     fused = fuse_all(instances, KNIFE, PRIORS, policy=policy, priors=PRIORS,
                      user=user({"pass": {hold: (4, 0)}}))

@@ -102,8 +102,8 @@ class Evidence(NamedTuple):
         if self.kind == "chosen":
             return "the user's frequencies since the user last changed"
         if self.kind == "way":
-            return f"the user's answers for {self.about[3]}: {self.accepted} yes, " \
-                   f"{self.refused} no"
+            return f"the user's {self.accepted + self.refused} answers for {self.about[3]}: " \
+                   f"{self.accepted} took it, {self.refused} did without"
         if self.strength > 0:
             what = "OT" if self.kind == "afford" else "OA"
             answers = f"{self.accepted} yes" + (f", {self.refused} no" if self.refused else "")
