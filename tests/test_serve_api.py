@@ -366,6 +366,22 @@ def test_a_second_way_of_the_task_is_said_by_its_differing_step(two_ways_to_pass
     assert sentence(table, phrases, [table, free], parts) == "Put the mug down (to the table's top)?"
     assert sentence(free, phrases, [shelf, free]) == "Put the mug down (to a free place)?"
     assert sentence(free, phrases, [free]) == "Put the mug down?"
+    # three ways: each is told from each other one by the first step where they differ, so
+    # two ways that share the step that tells them from the third still read apart
+    by_blade = {"action": "grasp", "object": "knife", "part": "cuttingPart", "target": None}
+    by_handle = {**by_blade, "part": "holdingPart"}
+
+    def hand(rule, *steps):
+        return {"rule": rule, "task": "pass", "objects": ["knife"], "steps": list(steps)}
+    over = {"action": "handOver", "object": "knife", "part": None, "target": None}
+    down = {"action": "placeOn", "object": "knife", "part": None,
+            "target": {"object": "table", "part": "supportingPart"}}
+    ways = [hand("a", by_handle, over), hand("b", by_handle, down), hand("c", by_blade, over)]
+    said = [sentence(w, phrases, ways, parts, actions) for w in ways]
+    assert said == ["Hand you the knife (hold the knife's handle, hand over the knife)?",
+                    "Hand you the knife (hold the knife's handle, put down the knife)?",
+                    "Hand you the knife (hold the knife's blade)?"]
+    assert len(set(said)) == 3
 
 
 def test_speech_is_a_wav_where_espeak_is_installed_and_a_404_where_not(tmp_path):

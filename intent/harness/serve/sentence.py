@@ -115,10 +115,12 @@ def sentence(candidate: Mapping, phrases: Mapping[tuple[str, int], str],
 def way(candidate: Mapping, others: Sequence[Mapping],
         parts: Mapping[tuple[str | None, str], str] | None = None,
         actions: Mapping[str, str] | None = None) -> str | None:
-    """The step that tells ``candidate`` from the other ways of its task on its objects
-    among ``others``, in words: its action and part ("grasp the knife's cutting part"),
-    or, when only the step's target differs, the target ("to the table's top"); None if
-    no other way is among ``others`` or nothing said tells them apart."""
+    """The steps that tell ``candidate`` from the other ways of its task on its objects among
+    ``others``, in words: for each other way, the first step where the two differ — its
+    action and part ("hold the knife's blade"), or, when only the step's target differs, the
+    target ("to the table's top") — said in the candidate's step order, joined by commas
+    (with three ways one step may not tell a way from both others). None if no other way is
+    among ``others`` or nothing said tells them apart."""
     def key(c):
         return c["task"], tuple(c["objects"])
 
@@ -126,16 +128,30 @@ def way(candidate: Mapping, others: Sequence[Mapping],
               if key(c) == key(candidate) and c.get("rule") != candidate.get("rule")]
     if not rivals:
         return None
-    for k, step in enumerate(candidate["steps"]):
-        theirs = [r[k] if k < len(r) else None for r in rivals]
-        if any(t is None or _act(t) != _act(step) for t in theirs):
-            said = (actions or {}).get(step["action"]) or words(step["action"])
-            return f"{said} {_thing(step['object'], step.get('part'), parts)}"
-        obj, part = _target(step)
-        if obj is not None and any(_target(t) != (obj, part) for t in theirs):
-            # "default": the robot's own free place on its table (logic/fusion.pl)
-            return "to a free place" if obj == "default" else f"to {_thing(obj, part, parts)}"
-    return None
+    steps = candidate["steps"]
+    told: dict[int, bool] = {}            # step index -> told apart by its action and part
+    for rival in rivals:
+        for k, step in enumerate(steps):
+            theirs = rival[k] if k < len(rival) else None
+            if theirs is None or _act(theirs) != _act(step):
+                told[k] = True
+                break
+            if _target(step)[0] is not None and _target(theirs) != _target(step):
+                told.setdefault(k, False)
+                break
+    if not told:
+        return None
+    return ", ".join(_said(steps[k], by_act, parts, actions) for k, by_act in sorted(told.items()))
+
+
+def _said(step: Mapping, by_act: bool, parts=None, actions=None) -> str:
+    """A step in words: its action and part, or (``by_act`` False) its target."""
+    if by_act:
+        said = (actions or {}).get(step["action"]) or words(step["action"])
+        return f"{said} {_thing(step['object'], step.get('part'), parts)}"
+    obj, part = _target(step)
+    # "default": the robot's own free place on its table (logic/fusion.pl)
+    return "to a free place" if obj == "default" else f"to {_thing(obj, part, parts)}"
 
 
 def _act(step: Mapping) -> tuple:
