@@ -129,3 +129,32 @@ def test_the_figure_puts_each_answer_in_the_order_answered():
     assert _in_answer_order([1, 2], [3, 4], 1) == [1, 3, 2, 4]
     assert _in_answer_order([1, 2], [3, 4, 5, 6], 2) == [1, 3, 4, 2, 5, 6]
     assert _in_answer_order([1, 2], [], 0) == [1, 2]
+
+
+def test_several_seeds_report_their_means(two_ways, tmp_path, capsys):
+    """--seeds N: the rows of seeds S .. S+N-1 (each with its seed, each as a run on that
+    seed alone gives it) and, per way and policy, their means."""
+    out = tmp_path / "seeds"
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--seeds", "3", "--seed", "5",
+                 "--answers", "4", "--policy", "frequencies", "--out", str(out),
+                 "--no-progress"]) == 0
+    result = json.loads((out / "ways.json").read_text())
+    assert result["seeds"] == 3 and sorted({r["seed"] for r in result["rows"]}) == [5, 6, 7]
+    capsys.readouterr()
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--seed", "6", "--answers",
+                 "4", "--policy", "frequencies", "--json", "--out", ""]) == 0
+    alone = json.loads(capsys.readouterr().out)["rows"]
+    assert [r for r in result["rows"] if r["seed"] == 6] == alone
+    for m in result["means"]:
+        runs = [r for r in result["rows"] if r["way"] == m["way"]]
+        assert m["seeds"] == 3 and m["answers"] == 4
+        assert m["mean"] == pytest.approx(sum(r["mean"] for r in runs) / 3)
+        assert m["mean_every"] == pytest.approx(sum(r["mean_every"] for r in runs) / 3)
+        assert m["led"] == sum(r["lead_after"] is not None for r in runs)
+    table = (out / "ways.md").read_text()
+    assert "seeds 5–7, means" in table and "of 3 seeds |" in table
+    assert (out / "fig17_ways.png").stat().st_size > 0
+    assert main(["experiment", "ways", "--logic", str(two_ways), "--seeds", "0",
+                 "--out", ""]) != 0
+    err = capsys.readouterr().err.strip()
+    assert "--seeds 0: must be at least 1" in err and "\n" not in err

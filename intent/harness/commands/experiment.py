@@ -60,6 +60,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="ways: the probability that each of the task's answers wants "
                              "the user's way, else another way of the task (default: "
                              "%(default)s, always)")
+    parser.add_argument("--seeds", type=int, default=1, metavar="N",
+                        help="ways: run seeds --seed, --seed + 1, ... (N of them) and report "
+                             "their means (default: %(default)s)")
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar on stderr")
 
@@ -73,6 +76,7 @@ def run(args) -> int:
     for name, value, low in (("--rounds", args.rounds, 1), ("--test-size", args.test_size, 1),
                              ("--replications", args.replications, 1),
                              ("--answers", args.answers, 1), ("--between", args.between, 0),
+                             ("--seeds", args.seeds, 1),
                              ("--records-per-group", args.records_per_group, 2)):
         if value < low:
             raise IntentError(f"{name} {value}: must be at least {low}")
@@ -97,7 +101,7 @@ def run(args) -> int:
                     logic=args.logic, out=out_dir.prepare(args.out) if args.out else None,
                     replications=args.replications, progress=not args.no_progress,
                     ways_answers=args.answers, ways_between=args.between,
-                    ways_consistency=args.consistency)
+                    ways_consistency=args.consistency, ways_seeds=args.seeds)
     result = run_experiment(args.experiment, config)
     if args.json:
         json_stdout.emit(result, indent=1)

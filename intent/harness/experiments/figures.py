@@ -293,30 +293,41 @@ def fusion_figure(data: dict, out: Path) -> list[Path]:
 def ways_figure(data: dict, out: Path) -> list[Path]:
     """For a task with several ways, one column per (group, task, the user's way), a line per
     evidence policy: the interactions of each of the task's answers (top) and the running
-    mean of every answer, the other tasks' too (bottom); none for a rule base without ways."""
-    panels: dict[tuple, dict] = {}
+    mean of every answer, the other tasks' too (bottom), each the mean over the seeds; none
+    for a rule base without ways."""
+    panels: dict[tuple, dict[str, list]] = {}
     for row in data["rows"]:
-        panels.setdefault((row["group"], row["task"], row["way"]), {})[row["policy"]] = row
+        panels.setdefault((row["group"], row["task"], row["way"]), {}).setdefault(
+            row["policy"], []).append(row)
     if not panels:
         return []
     plt = _pyplot()
     fig, axes = plt.subplots(2, len(panels), figsize=(5 * len(panels), 6.4), squeeze=False)
-    for k, ((group, task, way), rows) in enumerate(panels.items()):
+    seeds = data.get("seeds", 1)
+    for k, ((group, task, way), policies) in enumerate(panels.items()):
         top, bottom = axes[0][k], axes[1][k]
-        for policy, row in rows.items():
-            counts = row["interactions"]
+        for policy, rows in policies.items():
+            counts = _mean_lists([r["interactions"] for r in rows])
             top.plot(range(1, len(counts) + 1), counts, marker="o", ms=3, label=policy)
-            every = _in_answer_order(counts, row["between_interactions"],
-                                     data["between"])
-            running = [sum(every[:n]) / n for n in range(1, len(every) + 1)]
-            bottom.plot(range(1, len(every) + 1), running, label=policy)
-        top.set_title(f"{task}({group}) the user's way: {way}", fontsize=9)
+            running = _mean_lists([_running_mean(_in_answer_order(
+                r["interactions"], r["between_interactions"], data["between"])) for r in rows])
+            bottom.plot(range(1, len(running) + 1), running, label=policy)
+        mean = "" if seeds == 1 else f", mean of {seeds} seeds"
+        top.set_title(f"{task}({group}) the user's way: {way}{mean}", fontsize=9)
         top.set_xlabel(f"answer for {task} ({data['between']} other between)")
         top.set_ylabel("interactions")
         top.legend(fontsize=7)
         bottom.set_xlabel("answer (every task)")
         bottom.set_ylabel("mean interactions so far")
     return [_save(fig, out / "fig17_ways.png")]
+
+
+def _mean_lists(lists: list[list]) -> list[float]:
+    return [sum(values) / len(values) for values in zip(*lists)]
+
+
+def _running_mean(values: list) -> list[float]:
+    return [sum(values[:n]) / n for n in range(1, len(values) + 1)]
 
 
 def _in_answer_order(task_counts: list, between_counts: list, between: int) -> list:

@@ -74,6 +74,7 @@ class Config:
     ways_answers: int = 12                # ways: answers for the task with ways, per run
     ways_between: int = 1                 # ways: other tasks' answers after each of them
     ways_consistency: float = 1.0         # ways: p that an answer wants the user's way
+    ways_seeds: int = 1                   # ways: seeds from ``seed``
 
 
 @dataclass
@@ -357,7 +358,8 @@ def _ways_experiment(config: Config) -> dict:
     from intent.harness.experiments import ways
     result = ways.run_ways(config.logic, seed=config.seed, answers=config.ways_answers,
                            between=config.ways_between, consistency=config.ways_consistency,
-                           policies=(config.policy,) if config.policy else None)
+                           policies=(config.policy,) if config.policy else None,
+                           seeds=config.ways_seeds)
     if config.out is not None:
         out = Path(config.out)
         out.mkdir(parents=True, exist_ok=True)

@@ -114,14 +114,17 @@ def lead_after(leads: Sequence[bool]) -> int | None:
 
 
 def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int = BETWEEN,
-             consistency: float = CONSISTENCY, policies: Sequence[str] | None = None) -> dict:
-    """Every way of every task with several ways, under every policy (module docstring)."""
+             consistency: float = CONSISTENCY, policies: Sequence[str] | None = None,
+             seeds: int = 1) -> dict:
+    """Every way of every task with several ways, under every policy (module docstring), on
+    ``seeds`` seeds from ``seed``: the rows of every seed (each with its ``seed``) and, per
+    (group, task, way, policy), their ``means``."""
     from intent.reasoner import Reasoner
     from intent.reasoning.policy import MODES
 
-    if answers < 1 or between < 0:
-        raise IntentError(f"ways: answers {answers} must be at least 1, between {between} "
-                          "at least 0")
+    if answers < 1 or between < 0 or seeds < 1:
+        raise IntentError(f"ways: answers {answers} and seeds {seeds} must be at least 1, "
+                          f"between {between} at least 0")
     if not 0.0 <= consistency <= 1.0:      # also refuses NaN
         raise IntentError(f"ways: consistency {consistency} must be in [0, 1]")
     policies = tuple(policies or MODES)
@@ -134,23 +137,57 @@ def run_ways(logic=None, *, seed: int = 0, answers: int = ANSWERS, between: int 
         for task, rules in ways_of(probe, group).items():
             runs += [(group, task, rule, policy, rules) for rule in rules
                      for policy in policies]
-    rows = [run_way(logic, group, task, rule, policy, seed=seed, answers=answers,
-                    between=between, consistency=consistency, ways=rules)
-            for group, task, rule, policy, rules in runs]
-    return {"seed": seed, "answers": answers, "between": between,
-            "consistency": consistency, "policies": list(policies), "rows": rows}
+    rows = [{"seed": k, **run_way(logic, group, task, rule, policy, seed=k, answers=answers,
+                                  between=between, consistency=consistency, ways=rules)}
+            for k in range(seed, seed + seeds) for group, task, rule, policy, rules in runs]
+    return {"seed": seed, "seeds": seeds, "answers": answers, "between": between,
+            "consistency": consistency, "policies": list(policies), "rows": rows,
+            "means": means(rows)}
+
+
+def means(rows: Sequence[dict]) -> list[dict]:
+    """Per (group, task, way, policy), in the rows' order: the seeds' mean interactions per
+    answer of the task (``mean``) and per answer of every task (``mean_every``), the mean
+    number of the task's answers that wanted the user's way (``wanted_way``), and on how
+    many seeds the user's way led at the end (``led``) of how many (``seeds``)."""
+    by: dict[tuple, list[dict]] = {}
+    for r in rows:
+        by.setdefault((r["group"], r["task"], r["way"], r["policy"]), []).append(r)
+    out = []
+    for (group, task, way, policy), runs in by.items():
+        n = len(runs)
+        out.append({"group": group, "task": task, "way": way, "policy": policy, "seeds": n,
+                    "mean": sum(r["mean"] for r in runs) / n,
+                    "mean_every": sum(r["mean_every"] for r in runs) / n,
+                    "wanted_way": sum(r["wanted_way"] for r in runs) / n,
+                    "answers": len(runs[0]["interactions"]),
+                    "led": sum(r["lead_after"] is not None for r in runs)})
+    return out
 
 
 def table(result: dict) -> str:
-    """The result as a Markdown table (``ways.md``)."""
+    """The result as a Markdown table (``ways.md``): each run's row for one seed, the means
+    over the seeds for several."""
     consistency = result["consistency"]
     wants = ("" if consistency == 1
              else f", the user's way wanted at each with p = {consistency:g}")
+    seeds = result.get("seeds", 1)
+    which = (f"seed {result['seed']}" if seeds == 1
+             else f"seeds {result['seed']}–{result['seed'] + seeds - 1}, means")
     lines = [f"# Learning the user's way of a task ({result['answers']} answers for the "
-             f"task, {result['between']} for the group's other tasks after each{wants}; seed "
-             f"{result['seed']})", ""]
+             f"task, {result['between']} for the group's other tasks after each{wants}; "
+             f"{which})", ""]
     if not result["rows"]:
         return "\n".join(lines + [NO_WAYS, ""])
+    if seeds > 1:
+        lines += ["| group | task | the user's way | policy | wanted | leads at the end | "
+                  "mean interactions (the task) | (every answer) |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for m in result["means"]:
+            lines.append(f"| {m['group']} | {m['task']} | {m['way']} | {m['policy']} | "
+                         f"{m['wanted_way']:.1f} of {m['answers']} | {m['led']} of "
+                         f"{m['seeds']} seeds | {m['mean']:.2f} | {m['mean_every']:.2f} |")
+        return "\n".join(lines + [""])
     lines += ["| group | task | the user's way | policy | wanted | leads after | "
               "mean interactions (the task) | (every answer) |",
               "|---|---|---|---|---|---|---|---|"]
@@ -183,4 +220,4 @@ def _first_way(reasoner, scene, task) -> str:
 
 
 __all__ = ["ANSWERS", "BETWEEN", "CONSISTENCY", "NO_WAYS", "scene_of", "ways_of", "answer",
-           "run_way", "lead_after", "run_ways", "table"]
+           "run_way", "lead_after", "run_ways", "means", "table"]
