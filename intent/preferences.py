@@ -104,8 +104,7 @@ class ActionPreferences:
             way.setdefault(atom, [0, 0])[0] += 1
         for atom in no:
             way.setdefault(atom, [0, 0])[1] += 1
-        answers = self._answers.setdefault(group, {})
-        answers[task] = answers.get(task, 0) + 1
+        self._answered(group, task)
 
     def counts(self, group) -> dict[Atom, tuple[int, int]]:
         """``{(object, part, action): (accepted, refused)}`` of ``group`` ({} if none)."""
@@ -136,11 +135,12 @@ class ActionPreferences:
         only the refusals beyond the answers that did without it (none, for a file its
         history wrote). Returns ``self``; IntentError naming the record
         (``history[i].actions``) for a part–action of another group."""
+        self._answers = {}
         for group, task, atoms in _sequences(history):
             way = self._ways.setdefault(group, {}).setdefault(task, {})
             for atom in atoms:
                 way.setdefault(atom, [0, 0])[0] += 1
-        self.count_answers(history)
+            self._answered(group, task)
         for group, counts in self._counts.items():
             answers, ways = self._answers.get(group, {}), self._ways.get(group, {})
             for atom, count in counts.items():
@@ -154,9 +154,12 @@ class ActionPreferences:
         name their sequence: how a loaded profile gets them. Returns ``self``."""
         self._answers = {}
         for group, task, _ in _sequences(history):
-            answers = self._answers.setdefault(group, {})
-            answers[task] = answers.get(task, 0) + 1
+            self._answered(group, task)
         return self
+
+    def _answered(self, group: Group, task: str) -> None:
+        answers = self._answers.setdefault(group, {})
+        answers[task] = answers.get(task, 0) + 1
 
     def copy(self) -> "ActionPreferences":
         copy = ActionPreferences.from_dict(self.to_dict())

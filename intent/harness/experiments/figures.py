@@ -303,7 +303,7 @@ def ways_figure(data: dict, out: Path) -> list[Path]:
         return []
     plt = _pyplot()
     fig, axes = plt.subplots(2, len(panels), figsize=(5 * len(panels), 6.4), squeeze=False)
-    seeds = data.get("seeds", 1)
+    seeds = data["seeds"]
     for k, ((group, task, way), policies) in enumerate(panels.items()):
         top, bottom = axes[0][k], axes[1][k]
         for policy, rows in policies.items():

@@ -171,7 +171,7 @@ def table(result: dict) -> str:
     consistency = result["consistency"]
     wants = ("" if consistency == 1
              else f", the user's way wanted at each with p = {consistency:g}")
-    seeds = result.get("seeds", 1)
+    seeds = result["seeds"]
     which = (f"seed {result['seed']}" if seeds == 1
              else f"seeds {result['seed']}–{result['seed'] + seeds - 1}, means")
     lines = [f"# Learning the user's way of a task ({result['answers']} answers for the "
@@ -179,23 +179,20 @@ def table(result: dict) -> str:
              f"{which})", ""]
     if not result["rows"]:
         return "\n".join(lines + [NO_WAYS, ""])
-    if seeds > 1:
-        lines += ["| group | task | the user's way | policy | wanted | leads at the end | "
-                  "mean interactions (the task) | (every answer) |",
-                  "|---|---|---|---|---|---|---|---|"]
-        for m in result["means"]:
-            lines.append(f"| {m['group']} | {m['task']} | {m['way']} | {m['policy']} | "
-                         f"{m['wanted_way']:.1f} of {m['answers']} | {m['led']} of "
-                         f"{m['seeds']} seeds | {m['mean']:.2f} | {m['mean_every']:.2f} |")
-        return "\n".join(lines + [""])
-    lines += ["| group | task | the user's way | policy | wanted | leads after | "
+    lines += [f"| group | task | the user's way | policy | wanted | "
+              f"{'leads after' if seeds == 1 else 'leads at the end'} | "
               "mean interactions (the task) | (every answer) |",
               "|---|---|---|---|---|---|---|---|"]
-    for r in result["rows"]:
-        lead = "never" if r["lead_after"] is None else f"{r['lead_after']} answers"
+    if seeds == 1:
+        cells = [(f"{r['wanted_way']} of {len(r['interactions'])}",
+                  "never" if r["lead_after"] is None else f"{r['lead_after']} answers", r)
+                 for r in result["rows"]]
+    else:
+        cells = [(f"{m['wanted_way']:.1f} of {m['answers']}",
+                  f"{m['led']} of {m['seeds']} seeds", m) for m in result["means"]]
+    for wanted, lead, r in cells:
         lines.append(f"| {r['group']} | {r['task']} | {r['way']} | {r['policy']} | "
-                     f"{r['wanted_way']} of {len(r['interactions'])} | {lead} | "
-                     f"{r['mean']:.2f} | {r['mean_every']:.2f} |")
+                     f"{wanted} | {lead} | {r['mean']:.2f} | {r['mean_every']:.2f} |")
     return "\n".join(lines + [""])
 
 
