@@ -41,8 +41,16 @@ demo: $(STAMP)
 bench: $(STAMP)
 	$(VENV)/bin/intent bench
 
+# The committed runs: seed 0 with replications 1000-1009, three more sets of ten and a
+# hundred seeds (docs/experiments.md; about 9 minutes on two cores).
 experiments: $(STAMP)
 	$(VENV)/bin/intent experiment all --out results/experiments
+	for s in 2000 3000 4000; do \
+	  $(VENV)/bin/intent experiment replications --replication-seed $$s \
+	    --out results/experiments/replications$$s || exit 1; \
+	done
+	$(VENV)/bin/intent experiment replications --replications 100 --replication-seed 5000 \
+	  --out results/experiments/replications5000
 
 clean:
 	rm -rf $(VENV) demo_out build *.egg-info

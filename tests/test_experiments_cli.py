@@ -112,6 +112,9 @@ def test_full_run_shows_the_issue_claims(full_run):
     assert "E3[point]" in ab["single"] and "E3[point]" in rep["single"]["methods"]
     e3_e2 = rep["single"]["fusion"]["E3 - E2"]
     assert set(e3_e2) == {"lived", "full", "5", "15", "50"} and e3_e2["lived"]["seeds"] == 3
+    # three seeds are no whole set of ten: none judged as one
+    assert rep["single"]["fusion"]["sets"]["E3"]["of"] == 0 == \
+        rep["single"]["fusion"]["sets"]["oracle"]["of"]
     assert ab["single"]["E3"]["mean"] <= ab["single"]["E2"]["mean"]
 
 

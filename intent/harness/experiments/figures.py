@@ -243,7 +243,8 @@ def replications_figure(data: dict, out: Path) -> list[Path]:
         ax.set_ylim(bottom=0)
     fig.suptitle("Replications: the ablation on regenerated subjects (dots = seeds)",
                  fontsize=10)
-    return [_save(fig, out / "fig15_replications.png"), *fusion_figure(data, out)]
+    return [_save(fig, out / "fig15_replications.png"), *fusion_figure(data, out),
+            *claims_figure(data, out)]
 
 
 def fusion_figure(data: dict, out: Path) -> list[Path]:
@@ -288,6 +289,43 @@ def fusion_figure(data: dict, out: Path) -> list[Path]:
                  "dots): the first subject's test after each training length, and every "
                  "training record as lived; below 0 = fewer interactions", fontsize=9)
     return [_save(fig, out / "fig16_fusion_paired.png")]
+
+
+def claims_figure(data: dict, out: Path) -> list[Path]:
+    """For a run of two or more sets of seeds: per fusion claim, on how many sets it holds
+    for E3 and for the oracle in E3's place (what the truth itself meets); none otherwise."""
+    sets = {kind: (data.get(kind, {}).get("fusion") or {}).get("sets") for kind in
+            ("single", "multi")}
+    if not sets["single"] or sets["single"]["E3"]["of"] < 2:
+        return []
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(12, 3.6), sharey=True)
+    for ax, kind, title in ((axes[0], "single", "(a) single objects"),
+                            (axes[1], "multi", "(b) multi-object groups")):
+        judged = sets[kind]
+        if not judged:
+            ax.set_visible(False)
+            continue
+        claims = [name.split(" ", 1)[1] for name in judged["E3"]["held"]]
+        ys = range(len(claims))
+        for j, (method, colour) in enumerate((("E3", COLOURS["E3"]),
+                                              ("oracle", COLOURS["oracle"]))):
+            held = list(judged[method]["held"].values())
+            ax.barh([y + (0.2 if j else -0.2) for y in ys], held, height=0.38, color=colour,
+                    edgecolor="k", lw=0.4, label=f"{method} ({judged[method]['all']} sets "
+                                                 "meet all)")
+        ax.set_yticks(list(ys))
+        ax.set_yticklabels([f"… {c}" for c in claims], fontsize=8)
+        ax.invert_yaxis()
+        ax.set_xlim(0, judged["E3"]["of"])
+        ax.set_xlabel(f"sets of {judged['E3']['size']} seeds on which the claim holds "
+                      f"(of {judged['E3']['of']})")
+        ax.set_title(title, fontsize=9, pad=20)
+        ax.legend(fontsize=8, loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2,
+                  frameon=False)
+    fig.suptitle(f"The fusion claims on each set of {sets['single']['E3']['size']} of the "
+                 f"{len(data['seeds'])} seeds: E3, and the oracle in its place", fontsize=10)
+    return [_save(fig, out / "fig18_claims_by_set.png")]
 
 
 def ways_figure(data: dict, out: Path) -> list[Path]:
@@ -352,4 +390,4 @@ def draw(name: str, data: dict, out) -> list[Path]:
 
 
 __all__ = ["draw", "habits_figures", "timesteps_figure", "lr_figure", "ablation_figures",
-           "replications_figure", "fusion_figure", "ways_figure"]
+           "replications_figure", "fusion_figure", "claims_figure", "ways_figure"]

@@ -28,6 +28,9 @@ EARLY_GAIN = 0.10
 ORACLE_TOLERANCE = 0.03
 #: How many seeds out of the replications a per-seed claim must hold on (9 of 10).
 MOST = 0.9
+#: The issue's claims are about "10 replications": a longer run is also judged as its
+#: consecutive sets of this many seeds (:func:`set_verdicts`).
+SET_SIZE = 10
 #: What names a comparison or claim made in expectation under the truth.
 EXPECTED = ", expected under the truth"
 
@@ -128,6 +131,52 @@ def fusion_claims(per_seed: Sequence[dict], kind: str, lengths: Sequence[str]) -
     return out
 
 
+def set_verdicts(per_seed: Sequence[dict], kind: str, lengths: Sequence[str],
+                 size: int = SET_SIZE, method: str = "E3") -> dict:
+    """The fusion claims judged on each consecutive set of ``size`` seeds, as the issue words
+    them: no more test interactions than E2 at every training length (the set's means),
+    fewer lived interactions than E2 and than E2 with the set's best other learner on at
+    least 9 of 10 seeds, at least 10 % fewer than E2 after the first length (the set's
+    means), within 3 % of the oracle after full training (the set's means, all subjects).
+    Seeds beyond the last whole set are not judged. ``method``: whose claims (``"oracle"``:
+    what the truth itself meets, the most any learner can be asked).
+
+    ``{"size", "of": sets, "held": {claim: sets}, "all": sets holding every claim,
+    "sets": [{"seeds": [first, last], "best_other", "holds": {claim: bool}}]}``.
+    """
+    def mean(values):
+        return math.fsum(values) / len(values)
+
+    first = lengths[0]
+    names = (f"{method} <= E2 at every length", f"{method} lived < E2 lived",
+             f"{method} lived < the best other E2 lived",
+             f"{method} <= {1 - EARLY_GAIN:.2f} * E2 after {first}",
+             f"{method} <= {1 + ORACLE_TOLERANCE:.2f} * oracle after full training")
+    sets = []
+    for start in range(0, len(per_seed) - size + 1, size):
+        block = per_seed[start:start + size]
+        need = math.ceil(MOST * size - 1e-9)
+        step = {m: {length: mean([e["steps"][kind][m][length] for e in block])
+                    for length in lengths} for m in (method, "E2")}
+        test = {m: mean([e[kind][m]["test"] for e in block]) for m in (method, "oracle")}
+        best = best_other(block, kind)
+
+        def fewer_lived(rival):
+            return rival is not None and need <= sum(
+                e[kind][method]["training"] < e[kind][rival]["training"] - 1e-12
+                for e in block)
+
+        verdict = (all(step[method][length] <= step["E2"][length] + 1e-12 for length in lengths),
+                   fewer_lived("E2"), fewer_lived(best),
+                   step[method][first] <= (1 - EARLY_GAIN) * step["E2"][first] + 1e-12,
+                   test[method] <= (1 + ORACLE_TOLERANCE) * test["oracle"] + 1e-12)
+        sets.append({"seeds": [block[0]["seed"], block[-1]["seed"]], "best_other": best,
+                     "holds": dict(zip(names, verdict))})
+    return {"size": size, "of": len(sets),
+            "held": {name: sum(s["holds"][name] for s in sets) for name in names},
+            "all": sum(all(s["holds"].values()) for s in sets), "sets": sets}
+
+
 def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
     """Per kind: each method's spread over seeds, paired differences, claim counts."""
     result = {}
@@ -184,10 +233,12 @@ def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
                 fusion[f"E3 - {best}"] = {"lived": paired(per_seed, kind, "E3", best),
                                           "full": paired(per_seed, kind, "E3", best, "test")}
             fusion["E3 - oracle"] = {"full": paired(per_seed, kind, "E3", "oracle", "test")}
+            fusion["sets"] = {m: set_verdicts(per_seed, kind, lengths, method=m)
+                              for m in ("E3", "oracle")}
         result[kind] = {"methods": agg, "claims_hold": claims, "n_seeds": len(per_seed),
                         "steps": steps, "expected": expected, "fusion": fusion}
     return result
 
 
-__all__ = ["EARLY_GAIN", "ORACLE_TOLERANCE", "EXPECTED", "seed_entry", "paired", "best_other",
-           "fusion_claims", "aggregate"]
+__all__ = ["EARLY_GAIN", "ORACLE_TOLERANCE", "EXPECTED", "SET_SIZE", "seed_entry", "paired",
+           "best_other", "fusion_claims", "set_verdicts", "aggregate"]

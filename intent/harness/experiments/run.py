@@ -302,8 +302,9 @@ def replications_experiment(ctx: Context) -> dict:
     full training, the training records as lived, the first subject's test after each
     training length); how often each claim holds; each variant's paired difference from its
     plain method; and the fusion's paired differences (E3 against E2, against E2 with the
-    best other learner, against the oracle). With ``--records`` there is one data set only,
-    so there is nothing to replicate.
+    best other learner, against the oracle); and the fusion claims judged on each set of ten
+    seeds, for E3 and for the oracle in its place (:func:`replicated.set_verdicts`). With
+    ``--records`` there is one data set only, so there is nothing to replicate.
     """
     ctx.label("replications")
     cfg = ctx.config
