@@ -178,6 +178,9 @@ def test_replications_write_no_subjects_they_did_not_measure(tmp_path):
     assert json.loads(out.stdout)["seeds"] == [100]
     assert (tmp_path / "rep" / "replications.json").exists()
     assert not (tmp_path / "rep" / "subjects").exists()
+    # its tables on their own, as report.md of `all` has them
+    tables = (tmp_path / "rep" / "replications.md").read_text()
+    assert tables.startswith("# Replications over 1 seeds") and "| E3[point] |" in tables
     out = intent("experiment", "ablation", "--out", tmp_path / "abl", *small)
     assert out.returncode == 0, out.stderr
     assert [p.name for p in (tmp_path / "abl" / "subjects").iterdir()] == ["subject1.csv"]

@@ -113,3 +113,21 @@ def test_a_run_of_two_sets_or_more_draws_the_claims_by_set(tmp_path):
     assert claims_figure(run(10), tmp_path) == []           # one set: nothing to count
     [path] = claims_figure(run(20), tmp_path)
     assert path.name == "fig18_claims_by_set.png" and path.stat().st_size > 1000
+
+
+def test_the_report_counts_the_sets_meeting_each_claim():
+    from intent.harness.experiments.report import sets_section
+    per_seed = [entry(s) for s in range(20)]
+    per_seed[3]["single"]["E3"]["training"] = 2.5     # the first set: E3 lives through more
+    per_seed[4]["single"]["E3"]["training"] = 2.5     # than E2 on 2 seeds of 10
+    rep = {"single": {"fusion": {"sets": {m: set_verdicts(per_seed, "single", LENGTHS, method=m)
+                                          for m in ("E3", "oracle")}}},
+           "multi": {"fusion": {}}}
+    lines = sets_section(rep)
+    assert "| claim | E3, single | oracle, single | E3, multi | oracle, multi |" in lines
+    assert "| … lived < E2 lived | 1/2 | 2/2 | – | – |" in lines
+    assert "| … <= 0.90 * E2 after 5 | 2/2 | 0/2 | – | – |" in lines
+    assert lines[-1] == "| every claim | 1/2 | 0/2 | – | – |"
+    rep["single"]["fusion"]["sets"] = {m: set_verdicts(per_seed[:9], "single", LENGTHS, method=m)
+                                       for m in ("E3", "oracle")}
+    assert sets_section(rep) == []                    # no whole set: no table

@@ -357,6 +357,31 @@ def _fusion_section(rep: dict, steps: list[str], n: int) -> list[str]:
     for text in dict.fromkeys([*single, *multi]):
         cells = [_claim_cell(table.get(text)) for table in (single, multi)]
         lines.append(f"| {text} | " + " | ".join(cells) + " |")
+    return lines + sets_section(rep)
+
+
+def sets_section(rep: dict) -> list[str]:
+    """How many sets of ten consecutive seeds meet each fusion claim, for E3 and for the
+    oracle in its place (``fusion.sets``); nothing for a run shorter than one set."""
+    judged = {kind: (rep[kind].get("fusion") or {}).get("sets") for kind in ("single", "multi")}
+    if not judged["single"] or not judged["single"]["E3"]["of"]:
+        return []
+    of, size = judged["single"]["E3"]["of"], judged["single"]["E3"]["size"]
+    sets = "the one set" if of == 1 else f"each of the {of} sets"
+    lines = ["", f"The fusion claims judged on {sets} of {size} consecutive "
+             "seeds (every length and the early gain on the set's means, the lived claims on "
+             "9 of 10 seeds): how many sets meet each, for E3 and for the oracle in its place "
+             "(what the truth itself meets).", "",
+             "| claim | E3, single | oracle, single | E3, multi | oracle, multi |",
+             "|---|---|---|---|---|"]
+    verdicts = [(judged[kind] or {}).get(method) for kind in ("single", "multi")
+                for method in ("E3", "oracle")]
+    claims = [name.split(" ", 1)[1] for name in judged["single"]["E3"]["held"]]
+    for k, claim in enumerate(claims):
+        cells = [f"{list(v['held'].values())[k]}/{of}" if v else "–" for v in verdicts]
+        lines.append(f"| … {claim} | " + " | ".join(cells) + " |")
+    lines.append("| every claim | " + " | ".join(f"{v['all']}/{of}" if v else "–"
+                                               for v in verdicts) + " |")
     return lines
 
 
@@ -442,4 +467,14 @@ def write(results: dict, out, settings: dict) -> Path:
     return path
 
 
-__all__ = ["PAPER_TABLE_12", "checks", "render", "commentary", "write"]
+def write_replications(rep: dict, out) -> Path:
+    """``replications.md``: a replications run's tables on their own (``intent experiment
+    replications``; within ``all`` they are part of ``report.md``)."""
+    path = Path(out) / "replications.md"
+    heading, *lines = replications_section(rep)[1:]
+    path.write_text("\n".join([heading[1:], *lines]) + "\n")     # "## …" becomes "# …"
+    return path
+
+
+__all__ = ["PAPER_TABLE_12", "checks", "render", "commentary", "write", "sets_section",
+           "write_replications"]

@@ -385,6 +385,8 @@ def write_outputs(name: str, result: dict, config: Config, ctx: Context) -> list
         written += _write_part(out, part, data)
     if name == "all":
         written.append(report.write(result, out, describe(config, ctx)))
+    elif name == "replications" and result.get("seeds"):
+        written.append(report.write_replications(result, out))
     return written
 
 
