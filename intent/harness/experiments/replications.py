@@ -152,10 +152,10 @@ def set_verdicts(per_seed: Sequence[dict], kind: str, lengths: Sequence[str],
              f"{method} lived < the best other E2 lived",
              f"{method} <= {1 - EARLY_GAIN:.2f} * E2 after {first}",
              f"{method} <= {1 + ORACLE_TOLERANCE:.2f} * oracle after full training")
+    need = math.ceil(MOST * size - 1e-9)
     sets = []
     for start in range(0, len(per_seed) - size + 1, size):
         block = per_seed[start:start + size]
-        need = math.ceil(MOST * size - 1e-9)
         step = {m: {length: mean([e["steps"][kind][m][length] for e in block])
                     for length in lengths} for m in (method, "E2")}
         test = {m: mean([e[kind][m]["test"] for e in block]) for m in (method, "oracle")}
