@@ -271,9 +271,10 @@ def replications_section(rep: dict | None) -> list[str]:
     seeds = rep["seeds"]
     n = len(seeds)
     lines = ["", f"## Replications over {n} seeds of the simulated subjects", "",
-             f"Seeds {seeds[0]}–{seeds[-1]}: declared for these figures before they were run "
-             "and used to choose nothing (the evidence policy's settings and the default "
-             "learner were chosen on seeds 100–119). Each cell is the mean ± sd over seeds "
+             f"Seeds {seeds[0]}–{seeds[-1]} (the evidence policy's settings and the default "
+             "learner were chosen on the development seeds 100–119 and 600–699; the committed "
+             "figure sets' seeds were declared before they were run, `docs/experiments.md`). "
+             "Each cell is the mean ± sd over seeds "
              "of the per-seed mean interactions: test records after full training, and the "
              "training records as the user lived them.", "",
              "| method | single, test | single, lived | multi, test | multi, lived |",
