@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from intent.harness.experiments.replications import set_rows
+
 #: The report's method order and colours (the paper's three, the bound, the baselines).
 METHOD_ORDER = ("E1", "E2", "E3", "oracle", "random", "frequency")
 COLOURS = {"E1": "#d62728", "E2": "#1f77b4", "E3": "#2ca02c", "oracle": "#7f7f7f",
@@ -306,11 +308,12 @@ def claims_figure(data: dict, out: Path) -> list[Path]:
         if not judged:
             ax.set_visible(False)
             continue
-        claims = [name.split(" ", 1)[1] for name in judged["E3"]["held"]]
+        rows = set_rows(judged)
+        claims = [claim for claim, _ in rows]
         ys = range(len(claims))
         for j, (method, colour) in enumerate((("E3", COLOURS["E3"]),
                                               ("oracle", COLOURS["oracle"]))):
-            held = list(judged[method]["held"].values())
+            held = [counts[method] for _, counts in rows]
             ax.barh([y + (0.2 if j else -0.2) for y in ys], held, height=0.38, color=colour,
                     edgecolor="k", lw=0.4, label=f"{method} ({judged[method]['all']} sets "
                                                  "meet all)")

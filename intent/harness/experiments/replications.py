@@ -162,9 +162,7 @@ def set_verdicts(per_seed: Sequence[dict], kind: str, lengths: Sequence[str],
         best = best_other(block, kind)
 
         def fewer_lived(rival):
-            return rival is not None and need <= sum(
-                e[kind][method]["training"] < e[kind][rival]["training"] - 1e-12
-                for e in block)
+            return rival is not None and paired(block, kind, method, rival)["lower"] >= need
 
         verdict = (all(step[method][length] <= step["E2"][length] + 1e-12 for length in lengths),
                    fewer_lived("E2"), fewer_lived(best),
@@ -175,6 +173,18 @@ def set_verdicts(per_seed: Sequence[dict], kind: str, lengths: Sequence[str],
     return {"size": size, "of": len(sets),
             "held": {name: sum(s["holds"][name] for s in sets) for name in names},
             "all": sum(all(s["holds"].values()) for s in sets), "sets": sets}
+
+
+def set_rows(sets: Mapping) -> list[tuple[str, dict[str, int]]]:
+    """The verdicts of :func:`set_verdicts` per method (``{method: verdicts}``, a kind's
+    ``fusion.sets``) as rows: each claim's wording without the method, and {method: how
+    many sets meet it}."""
+    first, *_ = sets
+    rows = []
+    for name in sets[first]["held"]:
+        claim = name[len(first) + 1:]
+        rows.append((claim, {m: judged["held"][f"{m} {claim}"] for m, judged in sets.items()}))
+    return rows
 
 
 def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
@@ -241,4 +251,4 @@ def aggregate(per_seed: Sequence[dict], lengths: Sequence[str]) -> dict:
 
 
 __all__ = ["EARLY_GAIN", "ORACLE_TOLERANCE", "EXPECTED", "SET_SIZE", "seed_entry", "paired",
-           "best_other", "fusion_claims", "set_verdicts", "aggregate"]
+           "best_other", "fusion_claims", "set_verdicts", "set_rows", "aggregate"]

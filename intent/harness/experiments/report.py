@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from intent.harness.experiments.replications import EARLY_GAIN, EXPECTED, ORACLE_TOLERANCE
+from intent.harness.experiments.replications import (EARLY_GAIN, EXPECTED, ORACLE_TOLERANCE,
+                                                      set_rows)
 from intent.reasoning.policy import DEFAULT_MODE, MECHANISMS
 
 #: Paper Table 12 (SPEC §6.3's reconstruction): mean interactions after full training.
@@ -375,14 +376,16 @@ def sets_section(rep: dict) -> list[str]:
              "(what the truth itself meets).", "",
              "| claim | E3, single | oracle, single | E3, multi | oracle, multi |",
              "|---|---|---|---|---|"]
-    verdicts = [(judged[kind] or {}).get(method) for kind in ("single", "multi")
-                for method in ("E3", "oracle")]
-    claims = [name.split(" ", 1)[1] for name in judged["single"]["E3"]["held"]]
-    for k, claim in enumerate(claims):
-        cells = [f"{list(v['held'].values())[k]}/{of}" if v else "–" for v in verdicts]
+    methods = ("E3", "oracle")
+    rows = {kind: dict(set_rows(judged[kind])) if judged[kind] else {}
+            for kind in ("single", "multi")}
+    for claim, _ in set_rows(judged["single"]):
+        cells = [f"{rows[kind][claim][m]}/{of}" if rows[kind] else "–"
+                 for kind in ("single", "multi") for m in methods]
         lines.append(f"| … {claim} | " + " | ".join(cells) + " |")
-    lines.append("| every claim | " + " | ".join(f"{v['all']}/{of}" if v else "–"
-                                               for v in verdicts) + " |")
+    lines.append("| every claim | " + " | ".join(
+        f"{judged[kind][m]['all']}/{of}" if judged[kind] else "–"
+        for kind in ("single", "multi") for m in methods) + " |")
     return lines
 
 
